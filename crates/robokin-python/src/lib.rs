@@ -3,6 +3,9 @@
 //! Every numeric method takes `q` of shape `(n,)` or `(..., n)` and keeps the leading shape.
 //! Batches of `GIL_FREE_MIN` configurations or more run with the GIL released, in parallel
 //! from `batch::PARALLEL_MIN` on.
+//!
+//! Each area binds its methods in its own module with its own `#[pymethods] impl PyChain`
+//! block (pyo3's `multiple-pymethods`); child modules see this file's private helpers.
 
 use std::borrow::Cow;
 use std::collections::HashMap;
