@@ -34,3 +34,12 @@ __all__ = [
     "task_rows",
 ]
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    # robokin.symbolic imports sympy, which takes a while: only when it is asked for.
+    if name == "symbolic":
+        import importlib
+
+        return importlib.import_module(".symbolic", __name__)
+    raise AttributeError(f"module 'robokin' has no attribute {name!r}")

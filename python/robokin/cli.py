@@ -5,6 +5,8 @@ model or a table file, from the shell.
     robokin fk ur5 --q 0 -pi/2 0 -pi/2 0 0
     robokin jacobian scara.dh --q pi/6,pi/6,1,0 --param l1=0.5
     robokin singularity planar_2r --q 0.3 0
+    robokin jacobian --symbolic planar_2r       # exact, in the shorthand: -l1 s1 - l2 s12
+    robokin singularity --symbolic puma560      # q3 = …, q5 = 0 (wrist) …
     robokin models
 """
 
@@ -127,6 +129,61 @@ def cmd_report(robot: Robot, q: np.ndarray) -> dict:
     return {"text": text, "json": data}
 
 
+def cmd_symbolic(
+    robot: Robot,
+    command: str,
+    *,
+    frame: str = "base",
+    all_frames: bool = False,
+    task: str | None = None,
+    substitute: dict[str, float] | None = None,
+    as_latex: bool = False,
+) -> dict:
+    """The exact result of ``command`` (fk, jacobian, singularity) in the shorthand; table
+    parameters stay symbols unless ``substitute`` binds them (exactly)."""
+    import sympy as sp
+
+    from . import symbolic
+    from .symbolic.exact import exact
+
+    sym = robot.symbolic()
+    by_name = {s.name: s for s in sym.parameters}
+    unknown = sorted(set(substitute or {}) - set(by_name))
+    if unknown:
+        have = ", ".join(by_name) or "none"
+        raise Error(f"{', '.join(unknown)} is not a parameter of this arm (its parameters: {have})")
+    values = {by_name[k]: exact(v) for k, v in (substitute or {}).items()}
+
+    def show(e: object) -> str:
+        e = sp.sympify(e).subs(values)
+        return symbolic.latex(e) if as_latex else symbolic.text(e)
+
+    name = robot.name or "robot"
+    head = f"{name} ({robot.joint_types}), exact; joint variables {', '.join(map(str, sym.q))}"
+    if command == "singularity":
+        found = sym.singularities(task)
+        body = str(found) if not values else show(sp.Mul(*found.factors.values()))
+        data = {
+            "factors": {k: str(v) for k, v in found.factors.items()},
+            "conditions": [
+                {"values": {str(k): str(v) for k, v in c.items()}, "part": c.part} for c in found
+            ],
+            "assumptions": [str(a) for a in found.assumptions],
+        }
+        return {"text": f"{head}\n{body}", "json": {"symbolic": data}}
+    if command == "fk":
+        mats = sym.fk_all() if all_frames else [sym.fk()]
+        labels = [f"H_0^{i}" for i in range(len(mats))] if all_frames else ["T (base to tool)"]
+    else:
+        mats, labels = [sym.jacobian(frame)], [f"J ({frame} frame, rows [vx vy vz ωx ωy ωz])"]
+    text = "\n".join(f"{lab} =\n{show(m)}" for lab, m in zip(labels, mats, strict=True))
+    data = [
+        {"label": lab, "text": show(m), "latex": symbolic.latex(sp.sympify(m).subs(values))}
+        for lab, m in zip(labels, mats, strict=True)
+    ]
+    return {"text": f"{head}\n{text}", "json": {"symbolic": data}}
+
+
 def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
@@ -174,20 +231,32 @@ def _parser() -> argparse.ArgumentParser:
         )
         sp.add_argument("--json", action="store_true", help="print JSON instead of text")
 
+    def symbolic_flags(sp: argparse.ArgumentParser) -> None:
+        sp.add_argument(
+            "--symbolic",
+            action="store_true",
+            help="exact result with sympy, in the shorthand c12 = cos(q1 + q2); table "
+            "parameters stay symbols unless -p binds them",
+        )
+        sp.add_argument("--latex", action="store_true", help="with --symbolic: print LaTeX")
+
     rep = sub.add_parser("report", help="FK, Jacobian and singularity report (the default command)")
     common(rep, model_required=False)
     fk = sub.add_parser("fk", help="base-to-tool transform (or every frame with --all)")
     common(fk)
     fk.add_argument("--all", action="store_true", help="print H_0^0 … H_0^n")
+    symbolic_flags(fk)
     jac = sub.add_parser("jacobian", help="the 6 × n Jacobian, rows [v; ω]")
     common(jac)
     jac.add_argument("--frame", choices=("base", "tool"), default="base")
+    symbolic_flags(jac)
     sing = sub.add_parser("singularity", help="rank, singular values, lost directions")
     common(sing)
     sing.add_argument(
         "--task", help="task directions, e.g. 'vx vy ωz', 'position' (default: automatic)"
     )
     sing.add_argument("--tol", type=float, help="singular values at or below this are zero")
+    symbolic_flags(sing)
     mod = sub.add_parser("models", help="list the built-in models")
     mod.add_argument("--json", action="store_true")
     return p
@@ -210,14 +279,33 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "models":
             return cmd_models(args)
-        robot = _load(args.model, _params(args.param))
-        q = _q(robot, args.q)
-        out = _COMMANDS[args.command](robot, q, args)
+        params = _params(args.param)
+        if getattr(args, "symbolic", False):
+            if args.q is not None:
+                raise Error("--symbolic works on the joint symbols; drop --q")
+            robot = _load(args.model, {})
+            out = cmd_symbolic(
+                robot,
+                args.command,
+                frame=getattr(args, "frame", "base"),
+                all_frames=getattr(args, "all", False),
+                task=getattr(args, "task", None),
+                substitute=params,
+                as_latex=args.latex,
+            )
+            q = None
+        else:
+            if getattr(args, "latex", False):
+                raise Error("--latex goes with --symbolic")
+            robot = _load(args.model, params)
+            q = _q(robot, args.q)
+            out = _COMMANDS[args.command](robot, q, args)
     except (Error, ValueError, TypeError) as e:
         print(f"robokin: error: {e}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps({"model": robot.name, "q": q.tolist(), **out["json"]}, indent=2))
+        head = {"model": robot.name} if q is None else {"model": robot.name, "q": q.tolist()}
+        print(json.dumps({**head, **out["json"]}, indent=2))
     else:
         print(out["text"])
     return 0

@@ -93,6 +93,7 @@ class Robot:
         self.params = params or {}
         self.description = table.description if table else None
         self.source = table.source if table else None
+        self._symbolic: Any = None
 
     # ----------------------------------------------------------------------------- building
 
@@ -376,6 +377,20 @@ class Robot:
             spans=tuple(ROW_NAMES[r] for r in spans),
             robot_name=self.name,
         )
+
+    def symbolic(self) -> Any:
+        """The exact symbolic view of this arm (needs sympy): ``fk()``, ``jacobian()``,
+        ``det()``, ``singularities()`` as sympy expressions, with the table's parameters
+        kept as symbols and their bound values in ``.values``. Built once and cached."""
+        if self._symbolic is None:
+            try:
+                from .symbolic import SymbolicRobot
+            except ImportError as e:  # pragma: no cover - sympy is an optional dependency
+                raise ModelError(
+                    "robot.symbolic() needs sympy: pip install 'robokin[symbolic]'"
+                ) from e
+            self._symbolic = SymbolicRobot.from_robot(self)
+        return self._symbolic
 
     def within_limits(self, q: ArrayLike) -> np.ndarray | bool:
         """Whether each configuration lies within the joint limits, shape (...)."""

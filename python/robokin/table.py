@@ -217,31 +217,32 @@ def _row_links(row: Row, v: dict[str, float], env: dict[str, float], convention:
 
     if row.kind == "fixed":
         return [Fixed(theta=v["theta"], d=v["d"], a=v["a"], alpha=v["alpha"])]
-    inertial = row.inertial
-    if row.kind == "R":
-        return [
-            Revolute(
-                d=v["d"], a=v["a"], alpha=v["alpha"], offset=v["theta"], **extra(0), **inertial
-            )
-        ]
-    if row.kind == "P":
-        return [
-            Prismatic(
-                theta=v["theta"], a=v["a"], alpha=v["alpha"], offset=v["d"], **extra(0), **inertial
-            )
-        ]
-    # PR: Rz(θ) Tz(d) = Tz(d) Rz(θ), so the prismatic joint comes first. In the standard
-    # convention the x-part Tx(a) Rx(α) follows the revolute joint; in the modified one it
-    # precedes the prismatic joint.
+    parts = row_parts(row, v, convention)
+    links: list[Link] = []
+    for i, (kind, theta, d, a, alpha) in enumerate(parts):
+        # The row's inertial data belongs to its last joint: the link it moves.
+        inertial = row.inertial if i == len(parts) - 1 else {}
+        if kind == "R":
+            links.append(Revolute(d=d, a=a, alpha=alpha, offset=theta, **extra(i), **inertial))
+        else:
+            links.append(Prismatic(theta=theta, a=a, alpha=alpha, offset=d, **extra(i), **inertial))
+    return links
+
+
+def row_parts(row: Row, v: dict[str, Any], convention: str) -> list[tuple[str, Any, Any, Any, Any]]:
+    """The row as ``(kind, θ, d, a, α)`` constants, one per joint (one ``"fixed"`` part for a
+    row without a joint), as :meth:`Revolute.row` gives them; ``v`` holds the columns'
+    constant parts, numbers or sympy expressions alike.
+
+    A PR row is two joints: ``Rz(θ) Tz(d) = Tz(d) Rz(θ)``, so the prismatic joint comes first.
+    In the standard convention the x-part ``Tx(a) Rx(α)`` follows the revolute joint; in the
+    modified one it precedes the prismatic joint."""
+    th, d, a, al = v["theta"], v["d"], v["a"], v["alpha"]
+    if row.kind in ("fixed", "R", "P"):
+        return [(row.kind, th, d, a, al)]
     if convention == "modified":
-        return [
-            Prismatic(theta=0.0, a=v["a"], alpha=v["alpha"], offset=v["d"], **extra(0)),
-            Revolute(d=0.0, offset=v["theta"], **extra(1), **inertial),
-        ]
-    return [
-        Prismatic(theta=0.0, offset=v["d"], **extra(0)),
-        Revolute(d=0.0, a=v["a"], alpha=v["alpha"], offset=v["theta"], **extra(1), **inertial),
-    ]
+        return [("P", 0, d, a, al), ("R", th, 0, 0, 0)]
+    return [("P", 0, d, 0, 0), ("R", th, 0, a, al)]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,5 +1,27 @@
-"""Exact symbolic kinematics and dynamics on sympy (optional dependency: ``pip install robokin[symbolic]``)."""
+"""Exact symbolic kinematics on sympy (``pip install robokin[symbolic]``).
 
+``robot.symbolic()`` gives a :class:`SymbolicRobot` with the parameters of its table kept as
+symbols; :func:`from_table` builds one from a table whose parameters are not bound at all.
+Results are sympy objects; :func:`text` and :func:`latex` print them in the textbook's
+shorthand (``c12`` for cos(q1 + q2)).
+"""
+
+from robokin.symbolic.kinematics import SymbolicRobot, from_table, simplify
+from robokin.symbolic.shorthand import Shorthand, latex, text
+from robokin.symbolic.singular import Condition, Singularities
 from robokin.symbolic.symbols import acceleration, joint, parameter, velocity
 
-__all__ = ["acceleration", "joint", "parameter", "velocity"]
+__all__ = [
+    "Condition",
+    "Shorthand",
+    "Singularities",
+    "SymbolicRobot",
+    "acceleration",
+    "from_table",
+    "joint",
+    "latex",
+    "parameter",
+    "simplify",
+    "text",
+    "velocity",
+]
