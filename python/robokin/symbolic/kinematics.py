@@ -9,6 +9,7 @@ atoms. Every product is simplified with the identities of angle sums as it is fo
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -22,7 +23,7 @@ from ..errors import InputError
 from ..table import DHTable, parse_table, row_parts
 from . import shorthand
 from .exact import exact, exact_matrix, from_ast, rotation_about, rotation_rpy, transform
-from .symbols import joint
+from .symbols import joint, parameter
 
 if TYPE_CHECKING:
     from ..robot import Robot
@@ -34,14 +35,31 @@ def simplify(e: sp.Expr) -> sp.Expr:
     """Expands, then folds products of sines and cosines into functions of angle sums
     (sympy's ``TR10i``): ``l1 c1 + l2 (c1 c2 − s1 s2)`` becomes ``l1 c1 + l2 c12``.
 
-    The kinematics only ever multiplies factors in disjoint sets of joint variables, so no
-    sin² + cos² ever needs folding and this is the whole simplification."""
+    The base-frame kinematics only multiplies factors in disjoint sets of joint variables,
+    so no square of a sine or cosine arises there; where one does (the tool frame), each
+    sin² x is first written as 1 − cos² x, which lets the squares of each angle cancel."""
     e = sp.expand(e)
-    return TR10i(e) if e.has(sp.sin, sp.cos) else e
+    if not e.has(sp.sin, sp.cos):
+        return e
+    squares = [p for p in e.atoms(sp.Pow) if isinstance(p.base, sp.sin) and p.exp.is_Integer]
+    if squares:
+        e = sp.expand(e.xreplace({p: _sin_power(p) for p in squares}))
+    return TR10i(e)
+
+
+def _sin_power(p: sp.Pow) -> sp.Expr:
+    """sin^k x with every sin² x written as 1 − cos² x."""
+    x, k = p.base.args[0], int(p.exp)
+    return (1 - sp.cos(x) ** 2) ** (k // 2) * sp.sin(x) ** (k % 2) if k > 0 else p
 
 
 def _simplified(m: sp.MatrixBase) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(m.applyfunc(simplify))
+
+
+def _expanded(m: sp.MatrixBase) -> sp.ImmutableMatrix:
+    """A product with a constant matrix: it forms no new angle sums, expanding is enough."""
+    return sp.ImmutableMatrix(m.applyfunc(sp.expand))
 
 
 def _rot_x(a: sp.Expr) -> sp.Matrix:
@@ -84,6 +102,7 @@ class _Element:
     pre: sp.Matrix
     axis: tuple[sp.Expr, sp.Expr, sp.Expr]
     local: sp.Matrix
+    variable: sp.Symbol | None = None
 
     @property
     def matrix(self) -> sp.Matrix:
@@ -105,8 +124,8 @@ def _dh_element(
         d = d + q
     if convention == "modified":
         pre = _rot_x(alpha) * transform(sp.eye(3), (a, 0, 0))
-        return _Element(kind, pre, (0, 0, 1), _dh_modified(theta, d, 0, 0))
-    return _Element(kind, sp.eye(4), (0, 0, 1), _dh_standard(theta, d, a, alpha))
+        return _Element(kind, pre, (0, 0, 1), _dh_modified(theta, d, 0, 0), q)
+    return _Element(kind, sp.eye(4), (0, 0, 1), _dh_standard(theta, d, a, alpha), q)
 
 
 def _transform_spec(spec: Mapping[str, Sequence[Any]], names: Mapping[str, sp.Expr]) -> sp.Matrix:
@@ -143,7 +162,12 @@ class SymbolicRobot:
         self.name = name
         self.joint_types = "".join(e.kind for e in elements if e.kind != "fixed")
         self.n = len(self.joint_types)
-        self.q: tuple[sp.Symbol, ...] = tuple(joint(i + 1) for i in range(self.n))
+        #: The joint variables in chain order: the table's own names (``q3 q4 q5`` for a
+        #: wrist whose rows say so) when it gives every joint a distinct ``q<k>``, else
+        #: ``q1 … qn``.
+        self.q: tuple[sp.Symbol, ...] = tuple(
+            s for e in elements if e.kind != "fixed" for s in [e.variable]
+        )
         self.parameters: tuple[sp.Symbol, ...] = tuple(sorted(parameters, key=lambda s: s.name))
         #: The parameters' bound values, exact; empty for an arm from :func:`from_table`.
         self.values: dict[sp.Symbol, sp.Expr] = dict(values or {})
@@ -161,27 +185,25 @@ class SymbolicRobot:
             return cls._from_table(robot.table, robot.params, robot.name, robot)
         base, tool = exact_matrix(robot.base), exact_matrix(robot.tool)
         elements: list[_Element] = []
+        q = iter(_joint_symbols(robot.joint_names))
         if robot.links is not None:
-            k = 0
             for link in robot.links:
                 kind, theta, d, a, alpha = (link.row()[0], *map(exact, link.row()[1:]))
-                q = None
-                if kind != "fixed":
-                    k += 1
-                    q = joint(k)
-                elements.append(_dh_element(kind, theta, d, a, alpha, robot.convention, q))
+                v = next(q) if kind != "fixed" else None
+                elements.append(_dh_element(kind, theta, d, a, alpha, robot.convention, v))
         else:
-            for i, j in enumerate(robot.joints or []):
+            for j in robot.joints or []:
                 origin = exact_matrix(j.origin)
                 axis = tuple(exact(x) for x in j.axis)
-                v = joint(i + 1) + exact(j.offset)
+                var = next(q)
+                v = var + exact(j.offset)
                 unit = sp.Matrix(axis) / sp.sqrt(sum(x**2 for x in axis))
                 motion = (
                     transform(rotation_about(axis, v), (0, 0, 0))
                     if j.kind == "R"
                     else transform(sp.eye(3), list(unit * v))
                 )
-                elements.append(_Element(j.kind, origin, axis, motion))
+                elements.append(_Element(j.kind, origin, axis, motion, var))
         return cls(elements, base, tool, name=robot.name, numeric=robot)
 
     @classmethod
@@ -194,7 +216,7 @@ class SymbolicRobot:
     ) -> SymbolicRobot:
         names = set(table.parameters())
         elements: list[_Element] = []
-        k = 0
+        q = iter(_joint_symbols([v for row in table.rows for v in row.variables]))
         for row in table.rows:
             v = {
                 col: (
@@ -205,11 +227,8 @@ class SymbolicRobot:
                 for col, cell in row.cells.items()
             }
             for kind, theta, d, a, alpha in row_parts(row, v, table.convention):
-                q = None
-                if kind != "fixed":
-                    k += 1
-                    q = joint(k)
-                elements.append(_dh_element(kind, theta, d, a, alpha, table.convention, q))
+                var = next(q) if kind != "fixed" else None
+                elements.append(_dh_element(kind, theta, d, a, alpha, table.convention, var))
         symbols = {p: sp.Symbol(p, real=True) for p in names}
         base = _transform_spec(table.base_spec, symbols) if table.base_spec else sp.eye(4)
         tool = _transform_spec(table.tool_spec, symbols) if table.tool_spec else sp.eye(4)
@@ -249,7 +268,7 @@ class SymbolicRobot:
             if e.kind == "fixed":
                 H = _simplified(H * e.matrix)
                 continue
-            P = _simplified(H * e.pre)
+            P = _expanded(H * e.pre)
             axis_frames.append(P)
             H = _simplified(P * e.local)
             frames.append(H)
@@ -265,7 +284,7 @@ class SymbolicRobot:
             S = _simplified(e.local * S)
             if e.kind != "fixed":
                 out.append(S)
-            S = _simplified(e.pre * S)
+            S = _expanded(e.pre * S)
         return out[::-1], S
 
     def fk_all(self) -> list[sp.ImmutableMatrix]:
@@ -482,6 +501,13 @@ class SymbolicRobot:
 
     def _repr_latex_(self) -> str:
         return f"$\\displaystyle H_0^{{{self.n}}} = {shorthand.latex(self.fk())}$"
+
+
+def _joint_symbols(names: Sequence[str]) -> list[sp.Symbol]:
+    """The names as symbols when they are distinct ``q<k>``, else ``q1 … qn``."""
+    if len(set(names)) == len(names) and all(re.fullmatch(r"q\d+", x) for x in names):
+        return [parameter(x) for x in names]
+    return [joint(i + 1) for i in range(len(names))]
 
 
 def _same(a: np.ndarray | None, b: np.ndarray) -> bool:
