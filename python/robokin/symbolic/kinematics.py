@@ -198,6 +198,7 @@ class SymbolicRobot:
                 var = next(q)
                 v = var + exact(j.offset)
                 unit = sp.Matrix(axis) / sp.sqrt(sum(x**2 for x in axis))
+                axis = tuple(unit)
                 motion = (
                     transform(rotation_about(axis, v), (0, 0, 0))
                     if j.kind == "R"

@@ -49,6 +49,11 @@ class _TextPrinter(StrPrinter):
 
 
 class _LatexPrinter(LatexPrinter):
+    def __init__(self, settings: dict[str, Any] | None = None):
+        super().__init__(settings)
+        # sympy's own trig printing, for arguments the shorthand does not abbreviate.
+        self._plain = LatexPrinter(settings)
+
     def _print_cos(self, e: sp.Expr, exp: str | None = None) -> str:
         return self._trig("c", e, exp)
 
@@ -58,7 +63,7 @@ class _LatexPrinter(LatexPrinter):
     def _trig(self, letter: str, e: sp.Expr, exp: str | None) -> str:
         i = _indices(e.args[0])
         if i is None:
-            return super()._print_Function(e, exp)
+            return self._plain._print_Function(e, exp)
         out = f"{letter}_{{{i}}}"
         return f"{out}^{{{exp}}}" if exp else out
 
