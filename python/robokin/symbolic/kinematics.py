@@ -378,9 +378,14 @@ class SymbolicRobot:
         axes meet, tested at random configurations; None when they do not meet."""
         rng = np.random.default_rng(7)
         axes = self.axes()[3:]
+        # Unbound parameters get generic values: the structure does not depend on them.
+        free = {p.name: rng.uniform(0.5, 1.5) for p in self.parameters if p not in self.values}
         for _ in range(3):
             q = rng.uniform(-np.pi, np.pi, self.n)
-            lines = [(self.evaluate(k, q).ravel(), self.evaluate(o, q).ravel()) for k, o in axes]
+            lines = [
+                (self.evaluate(k, q, **free).ravel(), self.evaluate(o, q, **free).ravel())
+                for k, o in axes
+            ]
             # The point nearest the three lines: Σ (I − k kᵀ)(c − o) = 0.
             A = sum(np.eye(3) - np.outer(k, k) for k, _ in lines)
             b = sum((np.eye(3) - np.outer(k, k)) @ o for k, o in lines)
