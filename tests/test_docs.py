@@ -43,14 +43,17 @@ def test_assignment_walkthrough_output_is_current():
             assert _clean(printed) == _clean(m.group(2)), f"output differs for:\n{m.group(1)}"
 
 
-def test_readme_example_runs():
+def test_readme_examples_run():
     readme = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
-    assert blocks
-    for block in blocks:
-        with contextlib.redirect_stdout(io.StringIO()) as out:
-            exec(compile(block, "README.md block", "exec"), {})
-        assert "Singularity report" in out.getvalue()
+    assert len(blocks) >= 2
+    namespace: dict = {}
+    with contextlib.redirect_stdout(io.StringIO()) as out:
+        for block in blocks:  # in order, in one namespace, as a reader would run them
+            exec(compile(block, "README.md block", "exec"), namespace)
+    printed = out.getvalue()
+    assert "Singularity report" in printed
+    assert "-l1 s1 - l2 s12" in printed and "q2 = pi" in printed
 
 
 def update() -> None:
