@@ -382,3 +382,11 @@ def test_cli_symbolic_singularity_json(capsys):
 def test_cli_symbolic_errors(argv, message, capsys):
     assert main(argv) == 2
     assert message in capsys.readouterr().err
+
+
+def test_results_show_in_the_shorthand_in_jupyter():
+    sym = rk.models.load("planar_2r").symbolic()
+    for m in (sym.fk(), *sym.fk_all(), sym.jacobian(), sym.jacobian("tool")):
+        assert isinstance(m, rk.symbolic.ShorthandMatrix)
+    assert "c_{12}" in sym.fk()._repr_latex_()
+    assert sym.fk() == sp.Matrix(sym.fk())  # still a plain sympy matrix in every other way

@@ -7,13 +7,14 @@ shorthand (``c12`` for cos(q1 + q2)).
 """
 
 from robokin.symbolic.kinematics import SymbolicRobot, from_table, simplify
-from robokin.symbolic.shorthand import Shorthand, latex, text
+from robokin.symbolic.shorthand import Shorthand, ShorthandMatrix, latex, text
 from robokin.symbolic.singular import Condition, Singularities
 from robokin.symbolic.symbols import acceleration, joint, parameter, velocity
 
 __all__ = [
     "Condition",
     "Shorthand",
+    "ShorthandMatrix",
     "Singularities",
     "SymbolicRobot",
     "acceleration",

@@ -53,13 +53,18 @@ def _sin_power(p: sp.Pow) -> sp.Expr:
     return (1 - sp.cos(x) ** 2) ** (k // 2) * sp.sin(x) ** (k % 2) if k > 0 else p
 
 
-def _simplified(m: sp.MatrixBase) -> sp.ImmutableMatrix:
-    return sp.ImmutableMatrix(m.applyfunc(simplify))
+def _shorthand(m: sp.MatrixBase) -> shorthand.ShorthandMatrix:
+    # Built from the entries: sympy hands an immutable matrix of another class back as is.
+    return shorthand.ShorthandMatrix(m.rows, m.cols, list(m))
+
+
+def _simplified(m: sp.MatrixBase) -> shorthand.ShorthandMatrix:
+    return _shorthand(m.applyfunc(simplify))
 
 
 def _expanded(m: sp.MatrixBase) -> sp.ImmutableMatrix:
     """A product with a constant matrix: it forms no new angle sums, expanding is enough."""
-    return sp.ImmutableMatrix(m.applyfunc(sp.expand))
+    return _shorthand(m.applyfunc(sp.expand))
 
 
 def _rot_x(a: sp.Expr) -> sp.Matrix:
@@ -263,7 +268,7 @@ class SymbolicRobot:
         """The frames after each joint's step (H_0^0 = base; trailing fixed steps are left for
         the tool) and each joint's axis frame ``P_i`` (the frame its motion is about), both in
         the base frame."""
-        H = sp.ImmutableMatrix(self._base)
+        H = _shorthand(self._base)
         frames, axis_frames = [H], []
         for e in self._elements:
             if e.kind == "fixed":
@@ -371,7 +376,7 @@ class SymbolicRobot:
         J = self.jacobian_in(centre)
         if any(simplify(x) != 0 for x in J[:3, 3:]):
             return None
-        return sp.ImmutableMatrix(J[:3, :3]), sp.ImmutableMatrix(J[3:, 3:])
+        return _shorthand(J[:3, :3]), _shorthand(J[3:, 3:])
 
     def _wrist_centre(self) -> int | None:
         """The wrist joint (3, 4 or 5) whose axis frame has its origin where the last three

@@ -15,7 +15,7 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 from sympy.printing.str import StrPrinter
 
-__all__ = ["Shorthand", "latex", "text"]
+__all__ = ["Shorthand", "ShorthandMatrix", "latex", "text"]
 
 _JOINT = re.compile(r"q(\d+)$")
 _RATE = re.compile(r"q(d{1,2})(\d+)$")
@@ -127,3 +127,11 @@ class Shorthand:
 
     def __hash__(self) -> int:
         return hash(self.expr)
+
+
+class ShorthandMatrix(sp.ImmutableDenseMatrix):
+    """A sympy matrix that Jupyter shows in the shorthand; everything else is sympy's (the
+    results of robokin's symbolic kinematics are these)."""
+
+    def _repr_latex_(self) -> str:
+        return f"$\\displaystyle {latex(self)}$"
