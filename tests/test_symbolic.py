@@ -259,19 +259,22 @@ def test_planar_2r_singularities():
     ],
 )
 def test_singular_configurations(name, expected):
+    assert list(_checked_singularities(name)) == expected
+
+
+def _checked_singularities(name):
+    """The zoo arm's singular configurations, each checked to drop the numeric rank."""
     robot = rk.models.load(name)
     sym = robot.symbolic()
     sing = sym.singularities()
-    assert list(sing) == expected
     rng = np.random.default_rng(5)
     for cond in sing:
         _rank_drops(robot, sym, cond, rng)
+    return sing
 
 
 def test_puma_elbow_and_wrist():
-    robot = rk.models.load("puma560")
-    sym = robot.symbolic()
-    sing = sym.singularities()
+    sing = _checked_singularities("puma560")
     parts = {(c.part, next(iter(c))) for c in sing}
     assert ("wrist", q5) in parts and ("arm", q3) in parts and ("arm", q2) in parts
     wrist = [c for c in sing if c.part == "wrist"]
@@ -281,21 +284,13 @@ def test_puma_elbow_and_wrist():
     assert elbow == pytest.approx(
         sorted([-math.atan(0.4318 / 0.0203), math.pi - math.atan(0.4318 / 0.0203)])
     )
-    rng = np.random.default_rng(9)
-    for cond in sing:
-        _rank_drops(robot, sym, cond, rng)
 
 
 def test_ur5_det_factors():
-    robot = rk.models.load("ur5")
-    sym = robot.symbolic()
-    sing = sym.singularities()
+    sing = _checked_singularities("ur5")
     assert {q3: 0} in sing and {q3: sp.pi} in sing and {q5: 0} in sing and {q5: sp.pi} in sing
     shoulder = [c for c in sing if q2 in c]
     assert len(shoulder) == 2
-    rng = np.random.default_rng(4)
-    for cond in sing:
-        _rank_drops(robot, sym, cond, rng)
 
 
 def test_det_needs_a_square_task_and_minors_otherwise():
