@@ -2,13 +2,15 @@
 //!
 //! Every model compiles into one [`model::Chain`]: per joint a fixed placement then a motion
 //! about or along the local z axis, and a fixed tool transform. [`kinematics`] computes poses
-//! and Jacobians on it, [`singularity`] analyses rank, [`batch`] runs many configurations in
-//! parallel.
+//! and Jacobians on it, [`singularity`] analyses rank, [`ik`] solves for joint values,
+//! [`batch`] runs many configurations in parallel.
 
 pub mod batch;
+pub mod ik;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;
+pub mod rng;
 pub mod singularity;
 pub mod spatial;
 

@@ -1,6 +1,7 @@
 //! Small dense linear algebra: a singular value decomposition by one-sided Jacobi rotations
 //! (accurate to the last digits for the small singular values that decide rank) and the
-//! volume `√det(Aᵀ A)` of a tall matrix by Householder QR.
+//! volume `√det(Aᵀ A)` of a tall matrix by Householder QR, and a Cholesky solve for the small
+//! symmetric positive definite systems of the numeric inverse kinematics.
 
 /// `A = U Σ Vᵀ` of an `m × n` matrix: `s` descending (length `min(m, n)`), `u` the full
 /// `m × m` and `v` the full `n × n` orthogonal factors, row-major.
@@ -180,6 +181,47 @@ pub fn gram_volume(a: &mut [f64], m: usize, k: usize) -> f64 {
     vol
 }
 
+/// Solves `A x = b` for a symmetric positive definite `n × n` matrix `A` (row-major in
+/// `a[..n n]`, its lower triangle overwritten by the Cholesky factor `L`, `A = L Lᵀ`); `b`
+/// becomes `x`. Returns false, with `b` unspecified, when `A` is not numerically positive
+/// definite (a pivot is not positive and finite). Allocates nothing.
+pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = s / d;
+        }
+    }
+    // L y = b, then Lᵀ x = y.
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i * n + k] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[k * n + i] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -254,5 +296,30 @@ mod tests {
         // Rank one: rounding level, not its square root.
         let mut r1 = [1.0, 2.0, 2.0, 4.0, 3.0, 6.0];
         assert!(gram_volume(&mut r1, 3, 2) < 1e-14);
+    }
+
+    #[test]
+    fn cholesky_solves_and_rejects_indefinite() {
+        // A = M Mᵀ + I is positive definite; check A x = b by multiplying back.
+        let n = 5;
+        let m: Vec<f64> = (0..n * n)
+            .map(|i| ((i * 7 % 11) as f64 - 5.0) * 0.2)
+            .collect();
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[i * n + j] = (0..n).map(|k| m[i * n + k] * m[j * n + k]).sum::<f64>()
+                    + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|i| i as f64 - 1.5).collect();
+        let (mut f, mut x) = (a.clone(), b.clone());
+        assert!(cholesky_solve(&mut f, n, &mut x));
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[i * n + j] * x[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-13, "row {i}: {ax} vs {}", b[i]);
+        }
+        let mut indefinite = vec![1.0, 2.0, 2.0, 1.0];
+        assert!(!cholesky_solve(&mut indefinite, 2, &mut [1.0, 1.0]));
     }
 }

@@ -10,7 +10,8 @@
 
 use crate::kinematics::{jacobian_into, Frame};
 use crate::linalg::{gram_volume, svd};
-use crate::model::{Chain, JointKind};
+use crate::model::Chain;
+use crate::rng::SplitMix64;
 
 /// Names of the Jacobian rows.
 pub const ROW_NAMES: [&str; 6] = ["vx", "vy", "vz", "ωx", "ωy", "ωz"];
@@ -57,28 +58,15 @@ const SAMPLES: usize = 12;
 /// Deterministic pseudo-random configurations (splitmix64): revolute joints over their
 /// limits or [−π, π], prismatic joints over their limits or [−1, 1].
 fn sample_configs(chain: &Chain) -> Vec<Vec<f64>> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = SplitMix64::new(0x9E37_79B9_7F4A_7C15);
     (0..SAMPLES)
         .map(|_| {
             chain
                 .joints()
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = match (j.limits, j.kind) {
-                        (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() && hi > lo => {
-                            (lo, hi)
-                        }
-                        (_, JointKind::Revolute) => (-std::f64::consts::PI, std::f64::consts::PI),
-                        (_, JointKind::Prismatic) => (-1.0, 1.0),
-                    };
-                    lo + (hi - lo) * next()
+                    let (lo, hi) = j.sample_range();
+                    lo + (hi - lo) * rng.next_f64()
                 })
                 .collect()
         })

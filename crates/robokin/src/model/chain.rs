@@ -37,6 +37,16 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// Where random configurations of this joint are drawn from: its limits when both are
+    /// finite and distinct, else [−π, π] (revolute) or [−1, 1] (prismatic).
+    pub fn sample_range(&self) -> (f64, f64) {
+        match (self.limits, self.kind) {
+            (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() && hi > lo => (lo, hi),
+            (_, JointKind::Revolute) => (-std::f64::consts::PI, std::f64::consts::PI),
+            (_, JointKind::Prismatic) => (-1.0, 1.0),
+        }
+    }
+
     /// A joint moving about (or along) an arbitrary unit `axis` of the frame `origin`, as a
     /// URDF joint does: the axis is rotated onto z and the rotation undone in `link`, so the
     /// child frame is `origin · Rot(axis, q)` exactly.

@@ -1,0 +1,3 @@
+//! Inverse kinematics: which joint values reach a pose.
+
+pub mod numeric;

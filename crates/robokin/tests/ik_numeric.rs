@@ -1,0 +1,288 @@
+//! Numeric IK on its own: random DH arms (6R, 7R), limits, masks, redundancy, singular and
+//! unreachable targets. The targets come from forward kinematics of random configurations,
+//! so a solution exists; the check is `fk(ik(T)) = T`.
+
+use robokin::ik::numeric::{weights_of_rows, Options, Solver, Status};
+use robokin::kinematics::fk;
+use robokin::rng::SplitMix64;
+use robokin::singularity::default_task;
+use robokin::spatial::{rotation_log, Transform};
+use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
+use std::f64::consts::PI;
+
+fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * rng.next_f64()
+}
+
+/// A random revolute standard-DH arm: link lengths and offsets in [−0.5, 0.5], twists in
+/// [−π, π], optional symmetric limits.
+fn random_arm(rng: &mut SplitMix64, n: usize, limits: Option<f64>) -> Chain {
+    let rows: Vec<DhRow> = (0..n)
+        .map(|i| DhRow {
+            kind: Some(JointKind::Revolute),
+            theta: uniform(rng, -PI, PI),
+            d: uniform(rng, -0.5, 0.5),
+            a: uniform(rng, -0.5, 0.5),
+            alpha: uniform(rng, -PI, PI),
+            limits: limits.map(|l| (-l, l)),
+            name: format!("q{}", i + 1),
+        })
+        .collect();
+    chain_from_dh(
+        &rows,
+        Convention::Standard,
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    )
+    .unwrap()
+}
+
+fn random_q(rng: &mut SplitMix64, chain: &Chain) -> Vec<f64> {
+    chain
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = j.sample_range();
+            uniform(rng, lo, hi)
+        })
+        .collect()
+}
+
+fn solver(chain: &Chain) -> Solver<'_> {
+    let task = default_task(chain);
+    Solver::new(chain, weights_of_rows(&task.rows), task.generic_rank).unwrap()
+}
+
+/// Position and orientation distance of two poses, computed here from scratch.
+fn distance(a: &Transform, b: &Transform) -> (f64, f64) {
+    let dp = (0..3)
+        .map(|i| (a.p[i] - b.p[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    // a.r · b.rᵀ
+    let m =
+        a.r.map(|ra| b.r.map(|rb| ra[0] * rb[0] + ra[1] * rb[1] + ra[2] * rb[2]));
+    let w = rotation_log(&m);
+    (dp, (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt())
+}
+
+/// Solves `per_arm` targets on each of `arms` random arms; returns the success count.
+fn sweep(n: usize, arms: usize, per_arm: usize, limits: Option<f64>) -> (usize, usize) {
+    let mut rng = SplitMix64::new(n as u64 * 1000 + 7);
+    let opts = Options::default();
+    let (mut ok, mut total) = (0, 0);
+    for _ in 0..arms {
+        let chain = random_arm(&mut rng, n, limits);
+        let mut s = solver(&chain);
+        let mut q = vec![0.0; n];
+        for _ in 0..per_arm {
+            let target = fk(&chain, &random_q(&mut rng, &chain));
+            let out = s.solve(&target, None, &opts, &mut q).unwrap();
+            total += 1;
+            if out.success() {
+                let (dp, dr) = distance(&fk(&chain, &q), &target);
+                assert!(dp <= 1e-10 && dr <= 1e-10, "{dp:e} {dr:e}");
+                assert!(out.position_error <= 1e-10 && out.orientation_error <= 1e-10);
+                ok += 1;
+            }
+            for (qi, j) in q.iter().zip(chain.joints()) {
+                if let Some((lo, hi)) = j.limits {
+                    assert!(*qi >= lo && *qi <= hi, "{qi} outside [{lo}, {hi}]");
+                } else {
+                    assert!(*qi > -PI && *qi <= PI, "{qi} not wrapped");
+                }
+            }
+        }
+    }
+    (ok, total)
+}
+
+#[test]
+fn random_6r_arms_reach_poses_of_random_configurations() {
+    let (ok, total) = sweep(6, 50, 20, None);
+    assert!(ok * 1000 >= total * 999, "{ok} of {total}");
+}
+
+#[test]
+fn random_7r_arms_reach_poses_of_random_configurations() {
+    let (ok, total) = sweep(7, 50, 20, None);
+    assert!(ok * 1000 >= total * 999, "{ok} of {total}");
+}
+
+/// Limits of ±2 rad on every joint leave few solutions inside, in small basins: the restarts
+/// find them in 99 % of the cases, and no answer, solved or not, leaves the limits.
+#[test]
+fn limited_arms_stay_within_their_limits() {
+    let (ok, total) = sweep(6, 20, 20, Some(2.0));
+    assert!(ok * 100 >= total * 99, "{ok} of {total}");
+}
+
+fn planar_2r(l1: f64, l2: f64) -> Chain {
+    let row = |a: f64| DhRow {
+        kind: Some(JointKind::Revolute),
+        theta: 0.0,
+        d: 0.0,
+        a,
+        alpha: 0.0,
+        limits: None,
+        name: String::new(),
+    };
+    chain_from_dh(
+        &[row(l1), row(l2)],
+        Convention::Standard,
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    )
+    .unwrap()
+}
+
+#[test]
+fn planar_arm_solves_position_only_by_its_default_mask() {
+    let chain = planar_2r(0.7, 0.4);
+    let task = default_task(&chain);
+    assert_eq!(task.rows, vec![0, 1]);
+    let mut s = solver(&chain);
+    // Any orientation of the target: only x and y count.
+    let mut target = Transform::rot_x(0.4);
+    target.p = [0.5, 0.6, 0.3];
+    let mut q = [0.0; 2];
+    let out = s.solve(&target, None, &Options::default(), &mut q).unwrap();
+    assert_eq!(out.status, Status::Converged);
+    let t = fk(&chain, &q);
+    assert!((t.p[0] - 0.5).abs() <= 1e-10 && (t.p[1] - 0.6).abs() <= 1e-10);
+    assert_eq!(out.orientation_error, 0.0);
+}
+
+#[test]
+fn singular_target_of_a_stretched_arm_converges() {
+    let chain = planar_2r(0.7, 0.4);
+    let target = fk(&chain, &[0.3, 0.0]);
+    let mut s = solver(&chain);
+    let mut q = [0.0; 2];
+    let out = s
+        .solve(&target, Some(&[1.0, 0.5]), &Options::default(), &mut q)
+        .unwrap();
+    assert_eq!(out.status, Status::Converged, "{out:?}");
+    assert!((q[0] - 0.3).abs() < 1e-4 && q[1].abs() < 1e-4, "{q:?}");
+}
+
+#[test]
+fn unreachable_targets_end_with_a_status_and_the_closest_configuration() {
+    let chain = planar_2r(0.7, 0.4);
+    let mut target = Transform::IDENTITY;
+    target.p = [1.5, 0.0, 0.0];
+    let mut s = solver(&chain);
+    let mut q = [0.0; 2];
+    let opts = Options {
+        restarts: 3,
+        ..Options::default()
+    };
+    let out = s.solve(&target, Some(&[0.5, 0.5]), &opts, &mut q).unwrap();
+    assert_eq!(out.status, Status::Unreachable, "{out:?}");
+    assert!(!out.success() && out.attempts == 4);
+    // The closest point is the stretched arm pointing at the target, 1.5 − 1.1 away.
+    assert!((out.position_error - 0.4).abs() < 1e-6, "{out:?}");
+    assert!(q[0].abs() < 1e-3 && q[1].abs() < 1e-3, "{q:?}");
+
+    // A full pose out of reach of a 6R arm.
+    let mut rng = SplitMix64::new(5);
+    let arm = random_arm(&mut rng, 6, None);
+    let mut s = solver(&arm);
+    let mut target = fk(&arm, &random_q(&mut rng, &arm));
+    target.p = [10.0, -3.0, 2.0];
+    let mut q = [0.0; 6];
+    let out = s.solve(&target, None, &opts, &mut q).unwrap();
+    assert_eq!(out.status, Status::Unreachable, "{out:?}");
+    assert!(q.iter().all(|x| x.is_finite()) && out.position_error.is_finite());
+    assert!(out.position_error > 5.0);
+}
+
+#[test]
+fn redundant_arms_prefer_solutions_near_q0() {
+    // The same targets solved with and without the null-space pull: with it, the answers lie
+    // closer to q0 on average.
+    let opts = Options::default();
+    let mut mean = [0.0; 2];
+    for (k, rank) in [6usize, 7].into_iter().enumerate() {
+        let mut rng = SplitMix64::new(99);
+        let mut count = 0;
+        for _ in 0..20 {
+            let chain = random_arm(&mut rng, 7, None);
+            let task = default_task(&chain);
+            assert_eq!(task.generic_rank, 6);
+            let mut s = Solver::new(&chain, weights_of_rows(&task.rows), rank).unwrap();
+            let mut q = vec![0.0; 7];
+            for _ in 0..20 {
+                let truth = random_q(&mut rng, &chain);
+                let q0: Vec<f64> = truth
+                    .iter()
+                    .map(|x| x + uniform(&mut rng, -0.3, 0.3))
+                    .collect();
+                let out = s
+                    .solve(&fk(&chain, &truth), Some(&q0), &opts, &mut q)
+                    .unwrap();
+                assert!(out.success());
+                let d2: f64 = q
+                    .iter()
+                    .zip(&q0)
+                    .map(|(a, b)| ((a - b + PI).rem_euclid(2.0 * PI) - PI).powi(2))
+                    .sum();
+                mean[k] += d2.sqrt();
+                count += 1;
+            }
+        }
+        mean[k] /= count as f64;
+    }
+    assert!(
+        mean[0] < 0.97 * mean[1],
+        "with {} without {}",
+        mean[0],
+        mean[1]
+    );
+}
+
+#[test]
+fn seeded_restarts_are_reproducible() {
+    let mut rng = SplitMix64::new(11);
+    let arm = random_arm(&mut rng, 6, Some(2.5));
+    let target = fk(&arm, &random_q(&mut rng, &arm));
+    let mut s = solver(&arm);
+    let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
+    let opts = Options {
+        seed: 42,
+        ..Options::default()
+    };
+    let ra = s.solve(&target, None, &opts, &mut a).unwrap();
+    let rb = s.solve(&target, None, &opts, &mut b).unwrap();
+    assert_eq!((ra, a), (rb, b));
+}
+
+#[test]
+fn bad_targets_and_options_are_errors() {
+    let chain = planar_2r(1.0, 1.0);
+    let mut s = solver(&chain);
+    let mut q = [0.0; 2];
+    let mut skewed = Transform::IDENTITY;
+    skewed.r[0][1] = 0.5;
+    assert!(s.solve(&skewed, None, &Options::default(), &mut q).is_err());
+    let mut nan = Transform::IDENTITY;
+    nan.p[2] = f64::NAN;
+    assert!(s.solve(&nan, None, &Options::default(), &mut q).is_err());
+    let bad_tol = Options {
+        tol: 0.0,
+        ..Options::default()
+    };
+    assert!(s
+        .solve(&Transform::IDENTITY, None, &bad_tol, &mut q)
+        .is_err());
+    assert!(s
+        .solve(
+            &Transform::IDENTITY,
+            Some(&[0.0]),
+            &Options::default(),
+            &mut q
+        )
+        .is_err());
+    assert!(Solver::new(&chain, [0.0; 6], 2).is_err());
+    assert!(Solver::new(&chain, [1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0], 2).is_err());
+}
