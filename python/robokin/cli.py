@@ -5,6 +5,8 @@ model or a table file, from the shell.
     robokin fk ur5 --q 0 -pi/2 0 -pi/2 0 0
     robokin jacobian scara.dh --q pi/6,pi/6,1,0 --param l1=0.5
     robokin singularity planar_2r --q 0.3 0
+    robokin ik ur5 --xyz 0.4 -0.2 0.5 --rpy pi 0 0
+    robokin ik panda --from-q 0 -0.5 0 -2 0 1.5 0.8 --json
     robokin models
 """
 
@@ -47,29 +49,37 @@ def _params(items: Sequence[str]) -> dict[str, float]:
     return out
 
 
-def _q(robot: Robot, text: str | None) -> np.ndarray:
-    if text is None:
-        return robot.home
+def _values(text: str, option: str) -> np.ndarray:
     parts = [t for t in text.replace(",", " ").split() if t]
     try:
-        q = np.array([expr.value(t) for t in parts], dtype=float)
+        return np.array([expr.value(t) for t in parts], dtype=float)
     except expr.ExprError as e:
-        raise Error(f"--q: {e}") from None
+        raise Error(f"{option}: {e}") from None
+
+
+def _q(robot: Robot, text: str | None, option: str = "--q") -> np.ndarray:
+    if text is None:
+        return robot.home
+    q = _values(text, option)
     if len(q) != robot.n:
         raise Error(
-            f"--q needs {robot.n} values for {robot.name or 'this robot'} ({robot.joint_types}), got {len(q)}"
+            f"{option} needs {robot.n} values for {robot.name or 'this robot'} ({robot.joint_types}), got {len(q)}"
         )
     return q
 
 
+# Options followed by several numbers, which may be negative (-pi/2).
+_VALUE_OPTIONS = ("--q", "-q", "--q0", "--from-q", "--pose", "--xyz", "--rpy")
+
+
 def _gather_q(argv: list[str]) -> list[str]:
-    """Joins the values after ``--q`` into one argument, so that ``--q -pi/2 0`` works (argparse
-    would take ``-pi/2`` for an option)."""
+    """Joins the values after ``--q`` (and the other options of several numbers) into one
+    argument, so that ``--q -pi/2 0`` works (argparse would take ``-pi/2`` for an option)."""
     out: list[str] = []
     i = 0
     while i < len(argv):
         tok = argv[i]
-        if tok in ("--q", "-q"):
+        if tok in _VALUE_OPTIONS:
             vals = []
             i += 1
             while i < len(argv) and not (
@@ -77,7 +87,7 @@ def _gather_q(argv: list[str]) -> list[str]:
             ):
                 vals.append(argv[i])
                 i += 1
-            out.append("--q=" + " ".join(vals))
+            out.append(("--q" if tok == "-q" else tok) + "=" + " ".join(vals))
             continue
         out.append(tok)
         i += 1
@@ -127,6 +137,64 @@ def cmd_report(robot: Robot, q: np.ndarray) -> dict:
     return {"text": text, "json": data}
 
 
+def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """``Rz(yaw) Ry(pitch) Rx(roll)``: roll about x, then pitch about y, then yaw about z,
+    all about the fixed base axes."""
+    cr, sr, cp, sp, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (np.cos, np.sin))
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def ik_target(robot: Robot, args: argparse.Namespace) -> np.ndarray:
+    """The target pose of ``robokin ik``: ``--pose``, ``--xyz`` [``--rpy``] or ``--from-q``."""
+    given = [
+        o
+        for o, v in (("--pose", args.pose), ("--xyz", args.xyz), ("--from-q", args.from_q))
+        if v is not None
+    ]
+    if args.rpy is not None and args.xyz is None:
+        raise Error("--rpy goes with --xyz")
+    if len(given) != 1:
+        raise Error("ik needs exactly one target: --pose (16 numbers), --xyz [--rpy] or --from-q")
+    if args.from_q is not None:
+        return robot.fk(_q(robot, args.from_q, "--from-q"))
+    if args.pose is not None:
+        m = _values(args.pose, "--pose")
+        if m.size != 16:
+            raise Error(f"--pose needs 16 numbers (a row-major 4x4 transform), got {m.size}")
+        return m.reshape(4, 4)
+    xyz = _values(args.xyz, "--xyz")
+    rpy = np.zeros(3) if args.rpy is None else _values(args.rpy, "--rpy")
+    if xyz.size != 3 or rpy.size != 3:
+        raise Error("--xyz and --rpy need 3 numbers each")
+    t = np.eye(4)
+    t[:3, :3] = rpy_matrix(*rpy)
+    t[:3, 3] = xyz
+    return t
+
+
+def cmd_ik(robot: Robot, args: argparse.Namespace) -> dict:
+    target = ik_target(robot, args)
+    q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
+    r = robot.ik(target, q0, tol=args.tol, mask=args.mask, seed=args.seed)
+    head = f"{robot.name or 'robot'} ({robot.n} joints, {robot.joint_types})"
+    text = f"{head}\ntarget T =\n{format_matrix(target)}\n{r}"
+    data = {
+        "target": target.tolist(),
+        "q": r.q.tolist(),
+        "success": r.success,
+        "status": r.status,
+        "iterations": r.iterations,
+        "error": {"position": r.error[0], "orientation": r.error[1]},
+    }
+    return {"text": text, "json": data, "code": 0 if r.success else 1}
+
+
 def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
@@ -146,7 +214,8 @@ def cmd_models(args: argparse.Namespace) -> int:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="robokin",
-        description="Kinematics of robot manipulators: forward kinematics, Jacobians, singularities.",
+        description="Kinematics of robot manipulators: forward kinematics, Jacobians, singularities, "
+        "inverse kinematics.",
         epilog="MODEL is a built-in model name (see 'robokin models') or a .dh/.toml file. "
         "--q takes one value per joint; expressions such as pi/4 or 90° are allowed.",
     )
@@ -188,6 +257,21 @@ def _parser() -> argparse.ArgumentParser:
         "--task", help="task directions, e.g. 'vx vy ωz', 'position' (default: automatic)"
     )
     sing.add_argument("--tol", type=float, help="singular values at or below this are zero")
+    ikp = sub.add_parser(
+        "ik",
+        help="numeric inverse kinematics: joint values reaching a pose (exit status 1 if none)",
+    )
+    ikp.add_argument("model", metavar="MODEL", help="model name or .dh/.toml file")
+    ikp.add_argument("--pose", help="target: 16 numbers, a row-major 4x4 transform")
+    ikp.add_argument("--xyz", help="target position x y z (with --rpy, or identity orientation)")
+    ikp.add_argument("--rpy", help="target orientation: roll pitch yaw, Rz(y) Ry(p) Rx(r)")
+    ikp.add_argument("--from-q", help="target: the pose of these joint values")
+    ikp.add_argument("--q0", help="initial guess (default: the middle of the joint limits)")
+    ikp.add_argument("--tol", type=float, default=1e-10, help="error tolerance (default 1e-10)")
+    ikp.add_argument("--mask", help="rows to solve for, e.g. 'position', 'x y ωz' (default: auto)")
+    ikp.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
+    ikp.add_argument("--param", "-p", action="append", default=[], metavar="NAME=VALUE")
+    ikp.add_argument("--json", action="store_true", help="print JSON instead of text")
     mod = sub.add_parser("models", help="list the built-in models")
     mod.add_argument("--json", action="store_true")
     return p
@@ -198,6 +282,7 @@ _COMMANDS = {
     "jacobian": lambda robot, q, args: cmd_jacobian(robot, q, args.frame),
     "singularity": lambda robot, q, args: cmd_singularity(robot, q, args.task, args.tol),
     "report": lambda robot, q, args: cmd_report(robot, q),
+    "ik": lambda robot, q, args: cmd_ik(robot, args),
 }
 
 
@@ -211,7 +296,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "models":
             return cmd_models(args)
         robot = _load(args.model, _params(args.param))
-        q = _q(robot, args.q)
+        q = _q(robot, getattr(args, "q", None))
         out = _COMMANDS[args.command](robot, q, args)
     except (Error, ValueError, TypeError) as e:
         print(f"robokin: error: {e}", file=sys.stderr)
@@ -220,7 +305,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(json.dumps({"model": robot.name, "q": q.tolist(), **out["json"]}, indent=2))
     else:
         print(out["text"])
-    return 0
+    return out.get("code", 0)
 
 
 if __name__ == "__main__":

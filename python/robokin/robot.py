@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, ik
 from .errors import InputError, InputTypeError, ModelError, TableError
 from .links import Fixed, Joint, Link, Prismatic, Revolute
 from .report import ROW_NAMES, SingularityReport, fmt_number
@@ -375,6 +375,46 @@ class Robot:
             n=n,
             spans=tuple(ROW_NAMES[r] for r in spans),
             robot_name=self.name,
+        )
+
+    def ik(
+        self,
+        T: ArrayLike,
+        q0: ArrayLike | None = None,
+        *,
+        tol: float = 1e-10,
+        mask: str | Sequence[Any] | None = None,
+        max_iterations: int = 100,
+        restarts: int = 50,
+        seed: int = 0,
+    ) -> ik.IKResult:
+        """Numeric inverse kinematics: joint values whose :meth:`fk` is the pose ``T``.
+
+        Minimises ``½ eᵀ W e`` with ``e = [p* − p(q); log(R* R(q)ᵀ)]`` (position error and
+        rotation vector, base frame) by Levenberg–Marquardt steps ``(Jᵀ W J + λ I) h = Jᵀ W e``
+        with Nielsen's adaptive damping, from ``q0`` (default: the middle of the joint limits),
+        then from random configurations within the limits (``restarts`` of them, seeded by
+        ``seed``), until ``‖p* − p‖ ≤ tol`` and ``‖log(R* Rᵀ)‖ ≤ tol`` (metres, radians).
+        Every configuration tried stays within the joint limits. ``mask`` weighs the rows
+        ``W = diag(w)`` (see :func:`robokin.ik.mask_weights`); by default the rows of
+        :meth:`task`, so a planar 2R solves for x, y. A redundant arm (more joints than the
+        task's rank, e.g. a Panda) adds a null-space step towards ``q0`` (or the middle of the
+        limits) while far from the target. ``max_iterations`` counts trial steps per attempt.
+
+        ``T`` of shape (..., 4, 4) solves a batch in parallel (``q0`` of shape (n,) or
+        (..., n)); the :class:`~robokin.ik.IKResult` then holds arrays of the leading shape.
+        An unreachable target is not an error: ``success`` is False, ``status`` says why and
+        ``q`` is the configuration of least error found. A ``T`` that is not a rigid
+        transform is an :class:`~robokin.InputError`."""
+        return ik.solve(
+            self._chain,
+            _array(T, "T"),
+            None if q0 is None else _array(q0, "q0"),
+            tol=tol,
+            mask=mask,
+            max_iterations=max_iterations,
+            restarts=restarts,
+            seed=seed,
         )
 
     def within_limits(self, q: ArrayLike) -> np.ndarray | bool:

@@ -23,7 +23,7 @@
 //! of the joint limits): `h += ½ N (q_pref − q)` with `N = I − J_Wᵀ (J_W J_Wᵀ + δ I)⁻¹ J_W`
 //! (`J_W = W^½ J` on the weighted rows, `δ` a rounding-level regulariser), which moves along
 //! the self-motion of the task to first order. The pull is a preference, not a constraint: it
-//! acts while the error is above 10⁻⁴ and only after a step that was taken (a trial it spoils is
+//! acts while the error is above 10⁻² and only after a step that was taken (a trial it spoils is
 //! retried without it), so the last digits come from pure Gauss–Newton steps.
 //!
 //! Joint limits: every trial configuration is projected into the limits (a clamp). An attempt
@@ -136,12 +136,13 @@ impl std::error::Error for IkError {}
 const RIGID_TOL: f64 = 1e-9;
 /// Nielsen's initial damping relative to the largest diagonal entry of `Jᵀ W J`.
 const TAU: f64 = 1e-3;
-/// An attempt has stalled when `F` has not halved within this many iterations...
+/// An attempt has stalled when `F` has not halved within this many iterations (see
+/// [`Solver::attempt`])...
 const STALL_WINDOW: usize = 8;
 /// ... or `λ` has grown beyond this multiple of `1 + max diag(Jᵀ W J)`.
 const LAMBDA_MAX: f64 = 1e12;
-/// Null-space steps stop when `F` is below this (an error of about 10⁻⁴).
-const NULL_SPACE_MIN_F: f64 = 0.5e-8;
+/// Null-space steps stop when `F` is below this (an error of about 10⁻²).
+const NULL_SPACE_MIN_F: f64 = 0.5e-4;
 
 /// Checks that a target is a rigid transform (finite, rotation orthonormal with det +1).
 pub fn check_target(t: &Transform) -> Result<(), IkError> {
@@ -325,7 +326,7 @@ impl<'c> Solver<'c> {
                 }
             }
             attempts += 1;
-            let (end, used, f) = self.attempt(target, opts);
+            let (end, used, f) = self.attempt(target, opts, false);
             iterations += used;
             if f < best_f || end == End::Converged {
                 best_f = f;
@@ -339,6 +340,17 @@ impl<'c> Solver<'c> {
                 End::OutOfIterations => out_of_iterations = true,
                 End::Stalled => {}
             }
+        }
+        if !converged {
+            // The attempts give up on slow progress; the best of them is followed to its
+            // least-squares minimum, the closest the arm gets.
+            self.q.copy_from_slice(&self.best);
+            let (end, used, f) = self.attempt(target, opts, true);
+            iterations += used;
+            if f <= best_f {
+                self.best.copy_from_slice(&self.q);
+            }
+            converged = end == End::Converged;
         }
         for (i, x) in self.best.iter_mut().enumerate() {
             if self.wraps[i] {
@@ -369,9 +381,9 @@ impl<'c> Solver<'c> {
     /// Position and orientation error norms over the weighted rows.
     fn error_norms(&self, e: &[f64; 6]) -> (f64, f64) {
         let part = |rows: std::ops::Range<usize>| {
+            // A fold from +0 (an empty float sum is −0, whose root prints as "-0").
             rows.filter(|&r| self.weights[r] > 0.0)
-                .map(|r| e[r] * e[r])
-                .sum::<f64>()
+                .fold(0.0, |s, r| s + e[r] * e[r])
                 .sqrt()
         };
         (part(0..3), part(3..6))
@@ -495,8 +507,10 @@ impl<'c> Solver<'c> {
     }
 
     /// One attempt from `self.q`; leaves its best configuration in `self.q` and returns how it
-    /// ended, the iterations used and its merit `F`.
-    fn attempt(&mut self, target: &Transform, opts: &Options) -> (End, usize, f64) {
+    /// ended, the iterations used and its merit `F`. An attempt stalls when `F` has not halved
+    /// in [`STALL_WINDOW`] iterations; a `polish` (of the best answer of a failed solve) only
+    /// when it has stopped falling at all, and takes no null-space steps.
+    fn attempt(&mut self, target: &Transform, opts: &Options, polish: bool) -> (End, usize, f64) {
         let n = self.chain.n();
         clamp_into(&mut self.q, &self.lower, &self.upper);
         let e = self.linearise(target);
@@ -559,7 +573,7 @@ impl<'c> Solver<'c> {
                 std::mem::swap(&mut self.q, &mut self.trial);
                 let e = self.linearise(target);
                 f = self.merit(&e);
-                with_null = self.redundant;
+                with_null = self.redundant && !polish;
                 // A stationary point with a residual: nothing left to gain from here.
                 let gmax = self.g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 let scale = (0..n).fold(0.0f64, |m, i| m.max(self.a[i * n + i])).sqrt();
@@ -576,7 +590,11 @@ impl<'c> Solver<'c> {
                     return (End::Stalled, it, f);
                 }
             }
-            if f < 0.5 * window_f {
+            if f < if polish {
+                (1.0 - 1e-9) * window_f
+            } else {
+                0.5 * window_f
+            } {
                 (window_f, window_start) = (f, it);
             } else if it - window_start >= STALL_WINDOW {
                 return (End::Stalled, it, f);

@@ -1,0 +1,171 @@
+"""Numeric inverse kinematics: the result type and the argument handling behind
+:meth:`robokin.Robot.ik` (the solver itself is in the Rust core, ``robokin::ik::numeric``)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .errors import InputError, InputTypeError
+from .report import fmt_number
+
+STATUSES = tuple(_core.Chain.ik_status_names())  # converged, max_iterations, unreachable
+_STATUS_ARRAY = np.array(STATUSES)
+_CONVERGED = STATUSES.index("converged")
+_POSITION = (1.0, 1.0, 1.0, 0.0, 0.0, 0.0)
+_MASK_WORDS = {"xyz": _POSITION, "position": _POSITION, "translation": _POSITION}
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """What :meth:`robokin.Robot.ik` found for one target pose or a batch of them.
+
+    - ``q``: the configuration, shape (n,) (or (..., n)); when the solve failed, the one of
+      least error found;
+    - ``success``: both error norms at most ``tol``; ``status`` says why the solve ended:
+      ``"converged"``, ``"max_iterations"`` (an attempt was still improving when its iterations
+      ran out) or ``"unreachable"`` (every attempt ended at a least-squares minimum with a
+      residual: out of reach, or out of reach within the joint limits);
+    - ``iterations``: trial steps over all attempts;
+    - ``error``: ``(position, orientation)``, ``‖p* − p‖`` in metres and ``‖log(R* Rᵀ)‖`` (the
+      rotation angle between target and reached pose) in radians, over the rows of the mask
+      only (a direction the mask leaves out counts 0); shape (..., 2) for a batch.
+    """
+
+    q: np.ndarray
+    success: bool | np.ndarray
+    status: str | np.ndarray
+    iterations: int | np.ndarray
+    error: tuple[float, float] | np.ndarray
+
+    @property
+    def position_error(self) -> float | np.ndarray:
+        return self.error[0] if isinstance(self.error, tuple) else self.error[..., 0]
+
+    @property
+    def orientation_error(self) -> float | np.ndarray:
+        return self.error[1] if isinstance(self.error, tuple) else self.error[..., 1]
+
+    def __str__(self) -> str:
+        if isinstance(self.error, tuple):
+            qs = ", ".join(fmt_number(x, 10, 0.0) for x in self.q)
+            pos, ori = (f"{e:.3g}" for e in self.error)
+            return (
+                f"IK {self.status} after {self.iterations} iterations\n"
+                f"  q = [{qs}]\n"
+                f"  error: position {pos} m, orientation {ori} rad"
+            )
+        succeeded = int(np.count_nonzero(self.success))
+        worst = np.max(self.error, axis=tuple(range(self.error.ndim - 1)), initial=0.0)
+        counts = ", ".join(
+            f"{np.count_nonzero(self.status == s)} {s}"
+            for s in STATUSES
+            if np.any(self.status == s)
+        )
+        return (
+            f"IK of {self.success.size} poses: {succeeded} succeeded ({counts})\n"
+            f"  worst error: position {worst[0]:.3g} m, orientation {worst[1]:.3g} rad"
+        )
+
+
+def mask_weights(mask: str | Sequence[Any] | np.ndarray | None) -> list[float] | None:
+    """The six weights of a mask on the error rows ``[x y z ωx ωy ωz]``: ``None`` (the arm's
+    default task), ``"position"`` or ``"xyz"``, ``"orientation"``, ``"full"``, row names such as
+    ``"x y ωz"`` (as :func:`robokin.task_rows`), or six non-negative weights."""
+    if mask is None:
+        return None
+    from .robot import task_rows  # robot imports this module
+
+    if isinstance(mask, str) and mask.strip().lower() in _MASK_WORDS:
+        return list(_MASK_WORDS[mask.strip().lower()])
+    if isinstance(mask, str) or (
+        isinstance(mask, Sequence) and all(isinstance(m, str) for m in mask)
+    ):
+        rows = task_rows(mask) or []
+        return [1.0 if r in rows else 0.0 for r in range(6)]
+    try:
+        w = np.asarray(mask)
+    except (ValueError, TypeError):
+        w = np.asarray(None)
+    if w.dtype.kind not in "biuf" or w.shape != (6,):
+        raise InputError(
+            "mask must be 'position', 'orientation', 'full', row names such as 'x y ωz', "
+            f"or six weights, got {mask!r}"
+        )
+    return [float(x) for x in w]
+
+
+def _count(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InputTypeError(f"{name} must be an integer, got {value!r}")
+    if value < 0:
+        raise InputError(f"{name} must be >= 0, got {value}")
+    return int(value)
+
+
+def solve(
+    chain: _core.Chain,
+    T: np.ndarray,
+    q0: np.ndarray | None,
+    *,
+    tol: float,
+    mask: str | Sequence[Any] | np.ndarray | None,
+    max_iterations: int,
+    restarts: int,
+    seed: int,
+) -> IKResult:
+    """Checks and broadcasts the arguments of :meth:`robokin.Robot.ik` (``T`` and ``q0`` as
+    float arrays), runs the core solver and unpacks its output."""
+    n = chain.n
+    if T.ndim < 2 or T.shape[-2:] != (4, 4):
+        raise InputError(
+            f"T must have shape (4, 4) or (..., 4, 4) (homogeneous transforms), got shape {T.shape}"
+        )
+    # The sum is finite when every entry is (unless huge entries overflow: then look closer).
+    if not math.isfinite(T.sum()) and not np.all(np.isfinite(T)):
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(T))[0])
+        raise InputError(f"T must be finite, but T[{', '.join(map(str, bad))}] is {T[bad]}")
+    if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer):
+        raise InputTypeError(f"tol must be a number, got {tol!r}")
+    lead = T.shape[:-2]
+    flat = T.reshape((*lead, 16))
+    if q0 is not None and q0.ndim >= 1 and q0.shape[-1] == n and q0.shape[:-1] != lead:
+        try:
+            lead = np.broadcast_shapes(lead, q0.shape[:-1])
+        except ValueError:
+            raise InputError(
+                f"the leading shapes of T {T.shape} and q0 {q0.shape} do not broadcast"
+            ) from None
+        flat = np.broadcast_to(flat, (*lead, 16))
+        q0 = np.ascontiguousarray(np.broadcast_to(q0, (*lead, n)))
+    out = chain.ik(
+        np.ascontiguousarray(flat),
+        q0,
+        float(tol),
+        mask_weights(mask),
+        _count(max_iterations, "max_iterations"),
+        _count(restarts, "restarts"),
+        _count(seed, "seed"),
+    )
+    if not lead:
+        code = int(out[n])
+        return IKResult(
+            q=out[:n].copy(),
+            success=code == _CONVERGED,
+            status=STATUSES[code],
+            iterations=int(out[n + 1]),
+            error=(float(out[n + 2]), float(out[n + 3])),
+        )
+    codes = out[..., n].astype(np.intp)
+    return IKResult(
+        q=np.ascontiguousarray(out[..., :n]),
+        success=codes == _CONVERGED,
+        status=_STATUS_ARRAY[codes],
+        iterations=out[..., n + 1].astype(np.int64),
+        error=np.ascontiguousarray(out[..., n + 2 :]),
+    )
