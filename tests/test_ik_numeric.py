@@ -227,7 +227,7 @@ def test_result_reads_well():
         ({"T": np.eye(3)}, rk.InputError, "shape (4, 4) or (..., 4, 4)"),
         ({"T": np.diag([1.0, 2.0, 1.0, 1.0])}, rk.InputError, "not orthonormal"),
         ({"T": np.diag([1.0, 1.0, -1.0, 1.0])}, rk.InputError, "reflection"),
-        ({"T": np.full((4, 4), np.nan)}, rk.InputError, "T[0, 0] is nan"),
+        ({"T": np.full((4, 4), np.nan)}, rk.InputError, "T[0, 0] is NaN"),
         (
             {"T": np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 1, 1.0]])},
             rk.InputError,

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -119,32 +118,30 @@ def solve(
     restarts: int,
     seed: int,
 ) -> IKResult:
-    """Checks and broadcasts the arguments of :meth:`robokin.Robot.ik` (``T`` and ``q0`` as
-    float arrays), runs the core solver and unpacks its output."""
+    """Broadcasts the arguments of :meth:`robokin.Robot.ik` (``T`` and ``q0`` as float
+    arrays), runs the core solver (which checks them) and unpacks its output."""
     n = chain.n
-    if T.ndim < 2 or T.shape[-2:] != (4, 4):
-        raise InputError(
-            f"T must have shape (4, 4) or (..., 4, 4) (homogeneous transforms), got shape {T.shape}"
-        )
-    # The sum is finite when every entry is (unless huge entries overflow: then look closer).
-    if not math.isfinite(T.sum()) and not np.all(np.isfinite(T)):
-        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(T))[0])
-        raise InputError(f"T must be finite, but T[{', '.join(map(str, bad))}] is {T[bad]}")
     if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer):
         raise InputTypeError(f"tol must be a number, got {tol!r}")
     lead = T.shape[:-2]
-    flat = T.reshape((*lead, 16))
-    if q0 is not None and q0.ndim >= 1 and q0.shape[-1] == n and q0.shape[:-1] != lead:
+    # Broadcast only arguments of the right kinds of shapes: the core names the others.
+    if (
+        q0 is not None
+        and T.shape[-2:] == (4, 4)
+        and q0.ndim >= 1
+        and q0.shape[-1] == n
+        and q0.shape[:-1] != lead
+    ):
         try:
             lead = np.broadcast_shapes(lead, q0.shape[:-1])
         except ValueError:
             raise InputError(
                 f"the leading shapes of T {T.shape} and q0 {q0.shape} do not broadcast"
             ) from None
-        flat = np.broadcast_to(flat, (*lead, 16))
+        T = np.ascontiguousarray(np.broadcast_to(T, (*lead, 4, 4)))
         q0 = np.ascontiguousarray(np.broadcast_to(q0, (*lead, n)))
     out = chain.ik(
-        np.ascontiguousarray(flat),
+        T,
         q0,
         float(tol),
         mask_weights(mask),

@@ -17,6 +17,27 @@ fn index_str(leading: &[usize], mut k: usize) -> String {
     format!("[{}]", idx.join(", "))
 }
 
+/// Poses of shape (..., 4, 4), finite; the returned `Configs` has the leading shape of the
+/// poses and 16 values per pose.
+fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
+    let arr = as_f64_array(obj, "T")?;
+    let shape = arr.shape();
+    if shape.len() < 2 || shape[shape.len() - 2..] != [4, 4] {
+        return Err(input_error(
+            obj.py(),
+            format!(
+                "T must have shape (4, 4) or (..., 4, 4) (homogeneous transforms), got shape {}",
+                shape_str(shape)
+            ),
+        ));
+    }
+    // Rows of 4: the finite check names the entry by its full index.
+    let mut c = configs(arr.as_any(), 4, "T", "homogeneous transforms")?;
+    c.leading.pop();
+    c.count /= 4;
+    Ok(c)
+}
+
 #[pymethods]
 impl PyChain {
     /// Status names, indexed by the status codes `ik` returns.
@@ -25,8 +46,7 @@ impl PyChain {
         Status::ALL.iter().map(|s| s.name()).collect()
     }
 
-    /// Numeric IK of the poses `T`, given flattened to shape (..., 16) (row-major 4×4).
-    /// Returns shape (..., n + 4): the configuration, then status code, iterations, position
+    /// Numeric IK of the poses `T`, shape (..., 4, 4). Returns shape (..., n + 4): the configuration, then status code, iterations, position
     /// error and orientation error. `q0` has the leading shape of `T` (or is None); `mask`
     /// holds six weights (None: the arm's default task).
     #[pyo3(signature = (t, q0=None, tol=1e-10, mask=None, max_iterations=100, restarts=50, seed=0))]
@@ -54,7 +74,7 @@ impl PyChain {
         if max_iterations == 0 {
             return Err(input_error(py, "max_iterations must be at least 1".into()));
         }
-        let c = configs(t, 16, "T", "a row-major 4x4 pose")?;
+        let c = poses(t)?;
         let pose = |m: &[f64]| Transform::from_rows(m.try_into().expect("chunks of 16"));
         for (k, m) in c.data.chunks_exact(16).enumerate() {
             let err = if m[12..] != [0.0, 0.0, 0.0, 1.0] {

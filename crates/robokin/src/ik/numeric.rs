@@ -189,9 +189,17 @@ fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
     ]
 }
 
-/// Projects `x` into the box `[lower, upper]`.
-fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64]) {
-    for ((xi, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
+/// Projects `x` into the box `[lower, upper]`. A revolute joint whose limits span a full turn
+/// or more (`turns`) is first moved by whole turns, the same pose, rather than stopped at a
+/// wall it could pass (a UR's ±2π).
+fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64], turns: &[bool]) {
+    const TURN: f64 = 2.0 * PI;
+    for (((xi, &lo), &hi), &turn) in x.iter_mut().zip(lower).zip(upper).zip(turns) {
+        if turn && *xi > hi {
+            *xi -= TURN * ((*xi - hi) / TURN).ceil();
+        } else if turn && *xi < lo {
+            *xi += TURN * ((lo - *xi) / TURN).ceil();
+        }
         *xi = xi.clamp(lo, hi);
     }
 }
@@ -217,6 +225,8 @@ pub struct Solver<'c> {
     sample: Vec<(f64, f64)>,
     /// Unlimited revolute joints, whose answer is wrapped into (−π, π].
     wraps: Vec<bool>,
+    /// Revolute joints with limits at least a turn apart (see `clamp_into`).
+    turns: Vec<bool>,
     /// The middle of the limits (0 without): the start and preference when no q0 is given.
     middle: Vec<f64>,
     pref: Vec<f64>,
@@ -224,6 +234,7 @@ pub struct Solver<'c> {
     trial: Vec<f64>,
     best: Vec<f64>,
     jac: Vec<f64>,
+    jac_trial: Vec<f64>,
     a: Vec<f64>,
     m: Vec<f64>,
     g: Vec<f64>,
@@ -246,11 +257,13 @@ impl<'c> Solver<'c> {
         let mut lower = vec![f64::NEG_INFINITY; n];
         let mut upper = vec![f64::INFINITY; n];
         let mut wraps = vec![false; n];
+        let mut turns = vec![false; n];
         let mut middle = vec![0.0; n];
         for (i, j) in chain.joints().iter().enumerate() {
             match j.limits {
                 Some((lo, hi)) => {
                     (lower[i], upper[i]) = (lo, hi);
+                    turns[i] = j.kind == JointKind::Revolute && hi - lo >= 2.0 * PI;
                     if lo.is_finite() && hi.is_finite() {
                         middle[i] = 0.5 * (lo + hi);
                     } else {
@@ -268,12 +281,14 @@ impl<'c> Solver<'c> {
             upper,
             sample: chain.joints().iter().map(|j| j.sample_range()).collect(),
             wraps,
+            turns,
             pref: middle.clone(),
             middle,
             q: vec![0.0; n],
             trial: vec![0.0; n],
             best: vec![0.0; n],
             jac: vec![0.0; 6 * n],
+            jac_trial: vec![0.0; 6 * n],
             a: vec![0.0; n * n],
             m: vec![0.0; n * n],
             g: vec![0.0; n],
@@ -398,11 +413,9 @@ impl<'c> Solver<'c> {
         pe <= tol && oe <= tol
     }
 
-    /// `J`, `A = Jᵀ W J` and `g = Jᵀ W e` at `self.q`; returns `e`.
-    fn linearise(&mut self, target: &Transform) -> [f64; 6] {
+    /// `A = Jᵀ W J` and `g = Jᵀ W e` from `self.jac` (the Jacobian at `self.q`) and `e`.
+    fn normal_equations(&mut self, e: &[f64; 6]) {
         let n = self.chain.n();
-        let tool = jacobian_into(self.chain, &self.q, Frame::Base, &mut self.jac);
-        let e = pose_error(target, &tool);
         let (jac, w) = (&self.jac, &self.weights);
         for i in 0..n {
             self.g[i] = (0..6).map(|r| w[r] * jac[r * n + i] * e[r]).sum();
@@ -412,7 +425,6 @@ impl<'c> Solver<'c> {
                 self.a[k * n + i] = v;
             }
         }
-        e
     }
 
     /// The damped step `h = (A + λ I)⁻¹ g`, solved again with the joints held that sit at a
@@ -512,8 +524,12 @@ impl<'c> Solver<'c> {
     /// when it has stopped falling at all, and takes no null-space steps.
     fn attempt(&mut self, target: &Transform, opts: &Options, polish: bool) -> (End, usize, f64) {
         let n = self.chain.n();
-        clamp_into(&mut self.q, &self.lower, &self.upper);
-        let e = self.linearise(target);
+        clamp_into(&mut self.q, &self.lower, &self.upper, &self.turns);
+        let e = pose_error(
+            target,
+            &jacobian_into(self.chain, &self.q, Frame::Base, &mut self.jac),
+        );
+        self.normal_equations(&e);
         let mut f = self.merit(&e);
         if self.converged(&e, opts.tol) {
             return (End::Converged, 0, f);
@@ -544,8 +560,10 @@ impl<'c> Solver<'c> {
             for i in 0..n {
                 self.trial[i] = self.q[i] + self.h[i];
             }
-            clamp_into(&mut self.trial, &self.lower, &self.upper);
-            let e_trial = pose_error(target, &fk(self.chain, &self.trial));
+            clamp_into(&mut self.trial, &self.lower, &self.upper, &self.turns);
+            // The trial's Jacobian comes with its pose, ready for when the step is taken.
+            let tool = jacobian_into(self.chain, &self.trial, Frame::Base, &mut self.jac_trial);
+            let e_trial = pose_error(target, &tool);
             let f_trial = self.merit(&e_trial);
             if self.converged(&e_trial, opts.tol) {
                 self.q.copy_from_slice(&self.trial);
@@ -571,8 +589,9 @@ impl<'c> Solver<'c> {
                 lambda = lambda.max(f64::MIN_POSITIVE);
                 nu = 2.0;
                 std::mem::swap(&mut self.q, &mut self.trial);
-                let e = self.linearise(target);
-                f = self.merit(&e);
+                std::mem::swap(&mut self.jac, &mut self.jac_trial);
+                self.normal_equations(&e_trial);
+                f = f_trial;
                 with_null = self.redundant && !polish;
                 // A stationary point with a residual: nothing left to gain from here.
                 let gmax = self.g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
