@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -155,6 +157,14 @@ def test_unreachable_targets_give_a_status_and_the_nearest_configuration():
     assert "unreachable" in str(res)
 
 
+def test_running_out_of_iterations_is_a_status():
+    ur5 = rk.models.load("ur5")
+    res = ur5.ik(ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3]), max_iterations=1, restarts=0)
+    assert not res.success and res.status == "max_iterations"
+    assert res.iterations == 2  # the attempt and the polish of its end, one step each
+    assert np.all(np.isfinite(res.q)) and res.error[0] > TOL
+
+
 def test_batch_equals_single_calls_and_keeps_the_leading_shape():
     ur5 = rk.models.load("ur5")
     Q = ur5.random_q((2, 3), rng=5)
@@ -259,6 +269,14 @@ def test_a_bad_pose_in_a_batch_is_named():
         ur5.ik(T)
     with pytest.raises(rk.InputError, match="do not broadcast"):
         ur5.ik(T, np.zeros((4, 6)))
+
+
+def test_readme_example_runs():
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    (block,) = [b for b in re.findall(r"```py\n(.*?)```", readme, re.S) if "ur5.ik(" in b]
+    namespace: dict = {}
+    exec(compile(block, "README.md IK block", "exec"), namespace)
+    assert namespace["r"].success and np.all(namespace["R"].success)
 
 
 # ------------------------------------------------------------------------------------ the CLI
