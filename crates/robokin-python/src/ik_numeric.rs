@@ -48,8 +48,8 @@ impl PyChain {
 
     /// Numeric IK of the poses `T`, shape (..., 4, 4). Returns shape (..., n + 4): the configuration, then status code, iterations, position
     /// error and orientation error. `q0` has the leading shape of `T` (or is None); `mask`
-    /// holds six weights (None: the arm's default task).
-    #[pyo3(signature = (t, q0=None, tol=1e-10, mask=None, max_iterations=100, restarts=50, seed=0))]
+    /// holds six weights (None: the arm's default task). The defaults live in `Robot.ik`.
+    #[pyo3(signature = (t, q0, tol, mask, max_iterations, restarts, seed))]
     #[allow(clippy::too_many_arguments)]
     fn ik<'py>(
         &self,

@@ -26,14 +26,18 @@
 //! acts while the error is above 10⁻² and only after a step that was taken (a trial it spoils is
 //! retried without it), so the last digits come from pure Gauss–Newton steps.
 //!
-//! Joint limits: every trial configuration is projected into the limits (a clamp). An attempt
-//! ends converged (both error norms at most `tol`), stalled (a least-squares minimum with a
-//! residual: the gradient vanishes, `λ` grows without a successful step, or `F` stops falling
-//! for a while) or out of iterations; then the solver restarts from a random configuration
-//! within the limits (unlimited revolute joints in [−π, π], prismatic in [−1, 1]) drawn by a
-//! seeded splitmix64 stream, so results are reproducible. Unlimited revolute joints of the
-//! answer are wrapped into (−π, π]. Nothing is allocated per solve: [`Solver`] holds the
-//! scratch.
+//! Joint limits: every trial configuration is projected into the limits (a clamp); a joint at
+//! a limit that the step would push through is held and the step solved again for the others
+//! (the active set of the box), and a revolute joint whose limits span a turn or more (a UR's
+//! ±2π) passes a limit by a whole turn, the same pose, rather than stopping at it. An attempt
+//! ends converged (both error norms at most `tol`), stalled (the gradient vanishes, `λ` grows
+//! without a successful step, or `F` has not halved in 8 iterations) or out of iterations;
+//! then the solver restarts from a random configuration within the limits (unlimited revolute
+//! joints in [−π, π], prismatic in [−1, 1]) drawn from a splitmix64 stream started afresh from
+//! the seed at each solve, so a target always gets the same answer, alone or in a batch. When
+//! no attempt converges, the best one is polished: followed until `F` stops falling at all, to
+//! the least-squares minimum, the closest the arm gets. Unlimited revolute joints of the answer
+//! are wrapped into (−π, π]. Nothing is allocated per solve: [`Solver`] holds the scratch.
 
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::cholesky_solve;
