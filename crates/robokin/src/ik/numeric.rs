@@ -626,3 +626,68 @@ impl<'c> Solver<'c> {
         (End::OutOfIterations, opts.max_iterations, f)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{chain_from_dh, Convention, DhRow};
+
+    #[test]
+    fn the_base_jacobian_is_minus_the_derivative_of_the_error() {
+        let rows: Vec<DhRow> = [(0.3, 0.2, 1.1), (0.5, -0.1, -0.4), (0.0, 0.4, 0.9)]
+            .iter()
+            .map(|&(d, a, alpha)| DhRow {
+                kind: Some(JointKind::Revolute),
+                theta: 0.2,
+                d,
+                a,
+                alpha,
+                limits: None,
+                name: String::new(),
+            })
+            .collect();
+        let chain = chain_from_dh(
+            &rows,
+            Convention::Standard,
+            Transform::IDENTITY,
+            Transform::IDENTITY,
+        )
+        .unwrap();
+        // At a target near the current pose, de/dq = −J up to O(|e|): central differences.
+        let q = [0.4, -0.7, 1.2];
+        let target = fk(&chain, &[0.4 + 1e-7, -0.7, 1.2 - 1e-7]);
+        let mut jac = [0.0; 18];
+        jacobian_into(&chain, &q, Frame::Base, &mut jac);
+        let h = 1e-6;
+        for i in 0..3 {
+            let (mut up, mut down) = (q, q);
+            up[i] += h;
+            down[i] -= h;
+            let eu = pose_error(&target, &fk(&chain, &up));
+            let ed = pose_error(&target, &fk(&chain, &down));
+            for r in 0..6 {
+                let d = (eu[r] - ed[r]) / (2.0 * h);
+                assert!(
+                    (d + jac[r * 3 + i]).abs() < 1e-6,
+                    "row {r} joint {i}: {d} vs {}",
+                    jac[r * 3 + i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn limits_a_turn_apart_are_passed_by_a_turn() {
+        let (lo, hi) = ([-2.0 * PI, -1.0], [2.0 * PI, 1.0]);
+        let mut x = [2.0 * PI + 0.5, 1.5];
+        clamp_into(&mut x, &lo, &hi, &[true, false]);
+        assert!((x[0] - 0.5).abs() < 1e-15 && x[1] == 1.0, "{x:?}");
+        let mut x = [-4.0 * PI - 7.0, -1.5];
+        clamp_into(&mut x, &lo, &hi, &[true, false]);
+        // The first value inside: three turns up.
+        assert!(
+            (x[0] - (2.0 * PI - 7.0)).abs() < 1e-14 && x[1] == -1.0,
+            "{x:?}"
+        );
+    }
+}
