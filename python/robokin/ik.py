@@ -66,8 +66,9 @@ class IKResult:
             for s in STATUSES
             if np.any(self.status == s)
         )
+        counts = f" ({counts})" if counts else ""
         return (
-            f"IK of {self.success.size} poses: {succeeded} succeeded ({counts})\n"
+            f"IK of {self.success.size} poses: {succeeded} succeeded{counts}\n"
             f"  worst error: position {worst[0]:.3g} m, orientation {worst[1]:.3g} rad"
         )
 
