@@ -261,6 +261,12 @@ def test_bad_input_is_a_clear_error(kwargs, error, fragment):
     assert fragment in str(e.value)
 
 
+def test_a_robot_without_joints_has_nothing_to_solve():
+    fixed = rk.Robot.from_dh([rk.Fixed(d=1.0)])
+    with pytest.raises(rk.InputError, match="no joints"):
+        fixed.ik(np.eye(4))
+
+
 def test_a_bad_pose_in_a_batch_is_named():
     ur5 = rk.models.load("ur5")
     T = ur5.fk(ur5.random_q((2, 3), rng=1))

@@ -1,7 +1,9 @@
 //! Bindings of the numeric inverse kinematics (`robokin::ik::numeric`).
 
 use super::*;
-use robokin::ik::numeric::{check_target, check_weights, weights_of_rows, Options, Solver, Status};
+use robokin::ik::numeric::{
+    check_joints, check_target, check_weights, weights_of_rows, Options, Solver, Status,
+};
 
 /// Values per pose after the configuration: status code, iterations, position error,
 /// orientation error.
@@ -63,6 +65,7 @@ impl PyChain {
         seed: u64,
     ) -> PyResult<Arr<'py>> {
         let n = self.chain.n();
+        check_joints(&self.chain).map_err(|e| input_error(py, e.0))?;
         let weights = mask.unwrap_or_else(|| weights_of_rows(&self.task().rows));
         check_weights(&weights).map_err(|e| input_error(py, e.0))?;
         if !(tol.is_finite() && tol > 0.0) {

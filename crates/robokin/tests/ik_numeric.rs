@@ -284,5 +284,13 @@ fn bad_targets_and_options_are_errors() {
         )
         .is_err());
     assert!(Solver::new(&chain, [0.0; 6], 2).is_err());
+    let no_joints = chain_from_dh(
+        &[],
+        Convention::Standard,
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    )
+    .unwrap();
+    assert!(Solver::new(&no_joints, [1.0; 6], 0).is_err());
     assert!(Solver::new(&chain, [1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0], 2).is_err());
 }

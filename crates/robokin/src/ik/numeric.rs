@@ -154,6 +154,16 @@ pub fn check_target(t: &Transform) -> Result<(), IkError> {
         .map_err(|e| IkError(format!("the target pose {e}")))
 }
 
+/// Checks that the chain has joints to solve for.
+pub fn check_joints(chain: &Chain) -> Result<(), IkError> {
+    if chain.n() == 0 {
+        return Err(IkError(
+            "the robot has no joints: there is nothing to solve for".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks mask weights: finite, non-negative, not all zero.
 pub fn check_weights(w: &[f64; 6]) -> Result<(), IkError> {
     if w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || w.iter().all(|&x| x == 0.0) {
@@ -256,6 +266,7 @@ impl<'c> Solver<'c> {
     /// `task_rank` is the generic rank of the Jacobian on the weighted rows (see
     /// [`crate::singularity::generic_rank`]), which decides whether the arm is redundant.
     pub fn new(chain: &'c Chain, weights: [f64; 6], task_rank: usize) -> Result<Self, IkError> {
+        check_joints(chain)?;
         check_weights(&weights)?;
         let n = chain.n();
         let mut lower = vec![f64::NEG_INFINITY; n];
