@@ -200,7 +200,9 @@ fn unreachable_targets_end_with_a_status_and_the_closest_configuration() {
 #[test]
 fn redundant_arms_prefer_solutions_near_q0() {
     // The same targets solved with and without the null-space pull: with it, the answers lie
-    // closer to q0 on average.
+    // closer to q0 on average. The self-motion of a 7R arm is one-dimensional, so even the
+    // nearest solution to a q0 scattered around one of them is only about √(6/7) ≈ 0.93 as
+    // far as that one: the pull gets most of the way (0.42 against 0.45 here).
     let opts = Options::default();
     let mut mean = [0.0; 2];
     for (k, rank) in [6usize, 7].into_iter().enumerate() {
