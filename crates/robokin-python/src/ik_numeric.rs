@@ -48,8 +48,8 @@ impl PyChain {
         Status::ALL.iter().map(|s| s.name()).collect()
     }
 
-    /// Numeric IK of the poses `T`, shape (..., 4, 4). Returns shape (..., n + 4): the configuration, then status code, iterations, position
-    /// error and orientation error. `q0` has the leading shape of `T` (or is None); `mask`
+    /// Numeric IK of the poses `T`, shape (..., 4, 4). Returns shape (..., n + 4): the
+    /// configuration, then status code, iterations, position error and orientation error. `q0` has the leading shape of `T` (or is None); `mask`
     /// holds six weights (None: the arm's default task). The defaults live in `Robot.ik`.
     #[pyo3(signature = (t, q0, tol, mask, max_iterations, restarts, seed))]
     #[allow(clippy::too_many_arguments)]
@@ -68,15 +68,13 @@ impl PyChain {
         check_joints(&self.chain).map_err(|e| input_error(py, e.0))?;
         let weights = mask.unwrap_or_else(|| weights_of_rows(&self.task().rows));
         check_weights(&weights).map_err(|e| input_error(py, e.0))?;
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(input_error(
-                py,
-                format!("tol must be a finite number > 0, got {tol}"),
-            ));
-        }
-        if max_iterations == 0 {
-            return Err(input_error(py, "max_iterations must be at least 1".into()));
-        }
+        let opts = Options {
+            tol,
+            max_iterations,
+            restarts,
+            seed,
+        };
+        opts.check().map_err(|e| input_error(py, e.0))?;
         let c = poses(t)?;
         let pose = |m: &[f64]| Transform::from_rows(m.try_into().expect("chunks of 16"));
         for (k, m) in c.data.chunks_exact(16).enumerate() {
@@ -103,12 +101,6 @@ impl PyChain {
         };
         let rows: Vec<usize> = (0..6).filter(|&r| weights[r] > 0.0).collect();
         let rank = self.generic_rank(&rows);
-        let opts = Options {
-            tol,
-            max_iterations,
-            restarts,
-            seed,
-        };
         let (chain, q0s, opts) = (&self.chain, q0.as_ref().map(|d| &*d.data), &opts);
         batch(
             py,

@@ -104,6 +104,22 @@ impl Default for Options {
     }
 }
 
+impl Options {
+    /// Checks that `tol` is a finite number > 0 and `max_iterations` at least 1.
+    pub fn check(&self) -> Result<(), IkError> {
+        if !(self.tol.is_finite() && self.tol > 0.0) {
+            return Err(IkError(format!(
+                "tol must be a finite number > 0, got {}",
+                self.tol
+            )));
+        }
+        if self.max_iterations == 0 {
+            return Err(IkError("max_iterations must be at least 1".into()));
+        }
+        Ok(())
+    }
+}
+
 /// What a solve found; the configuration itself is written into the caller's slice.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
@@ -327,12 +343,7 @@ impl<'c> Solver<'c> {
     ) -> Result<Outcome, IkError> {
         let n = self.chain.n();
         check_target(target)?;
-        if !(opts.tol.is_finite() && opts.tol > 0.0) {
-            return Err(IkError(format!(
-                "tol must be a finite number > 0, got {}",
-                opts.tol
-            )));
-        }
+        opts.check()?;
         if out.len() < n {
             return Err(IkError(format!("the output needs {n} values")));
         }
