@@ -654,6 +654,19 @@ def _toml_transform_spec(spec: Any, what: str) -> dict[str, list[Any]]:
     return out
 
 
+def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """``Rz(yaw) Ry(pitch) Rx(roll)``: roll about x, then pitch about y, then yaw about z,
+    all about the fixed axes (the URDF convention)."""
+    cr, sr, cp, sp, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (math.cos, math.sin))
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
 def _transform(spec: dict[str, list[Any]], what: str, env: dict[str, float]) -> np.ndarray:
     """``Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`` from an xyz/rpy spec."""
 
@@ -664,20 +677,8 @@ def _transform(spec: dict[str, list[Any]], what: str, env: dict[str, float]) -> 
             raise TableError(f"[{what}] {key}: {e}") from None
 
     (x, y, z), (r, p, w) = vec("xyz"), vec("rpy")
-    cr, sr, cp, sp, cw, sw = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(w),
-        math.sin(w),
-    )
     m = np.eye(4)
-    m[:3, :3] = [
-        [cw * cp, cw * sp * sr - sw * cr, cw * sp * cr + sw * sr],
-        [sw * cp, sw * sp * sr + cw * cr, sw * sp * cr - cw * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
+    m[:3, :3] = rpy_matrix(r, p, w)
     m[:3, 3] = [x, y, z]
     return m
 
