@@ -1,6 +1,7 @@
 """Links of a DH description: a revolute or prismatic joint with its row of constants, or a
 constant row without a joint. Inertial data (mass, centre of mass, inertia about the centre
-of mass, all in the link's own frame) travels with the link for the dynamics."""
+of mass, all in the link's own frame) and the joint's drive (rotor inertia, gear ratio,
+friction) travel with the link for the dynamics."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from . import _core
 from .errors import ModelError
 
 
@@ -38,8 +40,8 @@ def _qlim(value: object) -> tuple[float, float] | None:
 
 
 def _inertia(value: object) -> np.ndarray | None:
-    """A 3×3 symmetric inertia tensor, from a 3×3 array or the six-vector
-    ``[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]``."""
+    """A 3×3 inertia tensor, from a 3×3 array or the six-vector ``[Ixx, Iyy, Izz, Ixy, Ixz,
+    Iyz]`` (whether it is a physical one, the core checks: see :func:`_validate`)."""
     if value is None:
         return None
     try:
@@ -53,16 +55,6 @@ def _inertia(value: object) -> np.ndarray | None:
         raise ModelError(f"inertia must be a 3x3 matrix or 6 numbers, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ModelError("inertia must be finite")
-    scale = max(1e-300, float(np.abs(a).max()))
-    if not np.allclose(a, a.T, rtol=0, atol=1e-12 * scale):
-        raise ModelError("inertia must be symmetric")
-    # Principal moments >= 0. (The triangle inequality comes with the dynamics: published
-    # models such as the Puma 560's put a rotor inertia about the axis into link 1's tensor.)
-    moments = np.linalg.eigvalsh(a)
-    if moments[0] < -1e-9 * scale:
-        raise ModelError(
-            f"inertia must be positive semidefinite; its principal moments are {moments}"
-        )
     return a
 
 
@@ -74,10 +66,7 @@ def _validate(link: _JointLink, constants: tuple[str, ...]) -> None:
     if link.name is not None and not isinstance(link.name, str):
         raise ModelError(f"name must be a string, got {link.name!r}")
     if link.mass is not None:
-        m = _finite("mass", link.mass)
-        if m < 0:
-            raise ModelError(f"mass must be >= 0, got {m}")
-        object.__setattr__(link, "mass", m)
+        object.__setattr__(link, "mass", _finite("mass", link.mass))
     if link.com is not None:
         try:
             c = np.asarray(link.com, dtype=float)
@@ -87,22 +76,53 @@ def _validate(link: _JointLink, constants: tuple[str, ...]) -> None:
             raise ModelError(f"com must be 3 finite numbers, got {link.com!r}")
         object.__setattr__(link, "com", c)
     object.__setattr__(link, "inertia", _inertia(link.inertia))
+    for attr in _DRIVE:
+        object.__setattr__(link, attr, _finite(attr, getattr(link, attr)))
+    # Mass >= 0 (0 only for a massless link), inertia symmetric, positive semidefinite and
+    # within the triangle inequality, drive values >= 0 and a non-zero gear ratio.
+    _core.Chain.check_inertia(link.dynamics())
+
+
+_DRIVE = ("motor_inertia", "gear_ratio", "viscous", "coulomb")
 
 
 @dataclass(frozen=True, kw_only=True)
 class _JointLink:
-    """What every joint link carries besides its DH constants (keyword-only)."""
+    """What every joint link carries besides its DH constants (keyword-only): limits, a name,
+    the link's inertial data (mass [kg], centre of mass ``com`` [m] in the link frame, inertia
+    [kg m²] about the centre of mass in the link frame; no inertia is a point mass) and the
+    joint's drive: rotor inertia ``motor_inertia`` Jm behind a gear of ratio ``gear_ratio`` G
+    (the joint feels G² Jm), joint-side ``viscous`` B and ``coulomb`` Tc friction,
+    ``τ_f = B q̇ + Tc sign(q̇)``."""
 
     qlim: tuple[float, float] | None = None
     name: str | None = None
     mass: float | None = None
     com: np.ndarray | None = field(default=None, compare=False)
     inertia: np.ndarray | None = field(default=None, compare=False)
+    motor_inertia: float = 0.0
+    gear_ratio: float = 1.0
+    viscous: float = 0.0
+    coulomb: float = 0.0
 
     _constants: ClassVar[tuple[str, ...]] = ()
 
     def __post_init__(self) -> None:
         _validate(self, self._constants)
+
+    def dynamics(self) -> tuple:
+        """The inertial data and drive in the core's form: (mass, com, inertia, Jm, G, B, Tc)."""
+        com = None if self.com is None else tuple(float(x) for x in self.com)
+        inertia = None if self.inertia is None else [list(map(float, r)) for r in self.inertia]
+        return (
+            self.mass,
+            com,
+            inertia,
+            self.motor_inertia,
+            self.gear_ratio,
+            self.viscous,
+            self.coulomb,
+        )
 
 
 @dataclass(frozen=True)

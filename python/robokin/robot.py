@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .dynamics import GRAVITY, Torque, Trajectory, gravity_vector, span
 from .errors import InputError, InputTypeError, ModelError, TableError
 from .links import Fixed, Joint, Link, Prismatic, Revolute
 from .report import ROW_NAMES, SingularityReport, fmt_number
@@ -133,7 +134,9 @@ class Robot:
                 continue
             k += 1
             rows.append((kind, theta, d, a, alpha, _limits(link.qlim), link.name or f"q{k}"))
-        chain = _core.Chain.from_dh(rows, convention, base, tool)
+        chain = _core.Chain.from_dh(rows, convention, base, tool).with_inertias(
+            [link.dynamics() for link in links if not isinstance(link, Fixed)]
+        )
         return cls(
             chain, links=links, convention=convention, name=name, table=_table, params=_params
         )
@@ -377,6 +380,90 @@ class Robot:
             robot_name=self.name,
         )
 
+    # ------------------------------------------------------------------------------- dynamics
+    #
+    # D(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇) = τ + Jᵀ F. Every link needs a mass and a centre of
+    # mass (else ModelError names the link); a link without inertia is a point mass.
+
+    def inverse_dynamics(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        gravity: ArrayLike = GRAVITY,
+        wrench: ArrayLike | None = None,
+    ) -> np.ndarray:
+        """The joint torques (forces, for prismatic joints) of a motion, by the recursive
+        Newton–Euler algorithm, shape (..., n):
+        ``τ = D(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ + Tc sign(q̇) + Jᵀ F``.
+
+        ``D`` includes each joint's reflected rotor inertia ``G² Jm``; ``wrench`` is the
+        wrench ``F = [f; m]`` the tool exerts on the environment at the tool origin in base
+        coordinates, so that its part of τ is :meth:`joint_torques` ``(q, F)``."""
+        if wrench is None:
+            q, qd, qdd = _broadcast_all(q, qd=qd, qdd=qdd)
+        else:
+            q, qd, qdd, wrench = _broadcast_all(q, qd=qd, qdd=qdd, wrench=wrench)
+        return self._chain.inverse_dynamics(q, qd, qdd, gravity_vector(gravity), wrench)
+
+    def mass_matrix(self, q: ArrayLike) -> np.ndarray:
+        """The joint-space inertia matrix ``D(q)`` (composite rigid-body algorithm), symmetric
+        positive definite, rotor inertias ``G² Jm`` on its diagonal, shape (..., n, n)."""
+        return self._chain.mass_matrix(q)
+
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """``C(q, q̇)`` from the Christoffel symbols, ``C_kj = Σ_i c_ijk q̇_i`` with
+        ``c_ijk = ½(∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)``, so that ``Ḋ − 2C`` is
+        skew-symmetric and ``C q̇`` is the Coriolis and centrifugal torque, shape (..., n, n)."""
+        q, qd = _broadcast(q, qd, "qd")
+        return self._chain.coriolis_matrix(q, qd)
+
+    def gravity_torque(self, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray:
+        """``g(q) = ∂U/∂q``: the torques that hold the arm still, shape (..., n)."""
+        return self._chain.gravity_torque(q, gravity_vector(gravity))
+
+    def forward_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, gravity: ArrayLike = GRAVITY
+    ) -> np.ndarray:
+        """The joint accelerations ``q̈ = D⁻¹ (τ − C q̇ − g − B q̇ − Tc sign(q̇))`` (Cholesky of
+        D), shape (..., n). Coulomb friction acts as a torque of size Tc against the motion
+        (no sticking at q̇ = 0)."""
+        q, qd, tau = _broadcast_all(q, qd=qd, tau=tau)
+        return self._chain.forward_dynamics(q, qd, tau, gravity_vector(gravity))
+
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray | float:
+        """``T = ½ q̇ᵀ D(q) q̇`` (the rotors included), shape (...)."""
+        q, qd = _broadcast(q, qd, "qd")
+        out = self._chain.kinetic_energy(q, qd)
+        return float(out) if out.ndim == 0 else out
+
+    def potential_energy(self, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray | float:
+        """``U = −Σ_i m_i gᵀ c_i`` (``c_i`` the centres of mass in the base frame; zero at the
+        base origin), shape (...)."""
+        out = self._chain.potential_energy(q, gravity_vector(gravity))
+        return float(out) if out.ndim == 0 else out
+
+    def simulate(
+        self,
+        q0: ArrayLike,
+        qd0: ArrayLike,
+        tau: ArrayLike | Torque,
+        t_span: ArrayLike,
+        dt: float,
+        gravity: ArrayLike = GRAVITY,
+    ) -> Trajectory:
+        """The motion from ``(q0, q̇0)`` under the torque ``tau`` over ``t_span = (t0, t1)`` (or
+        a duration), by the classic Runge–Kutta method with fixed steps ``dt`` (the last one
+        shorter if ``dt`` does not divide the span).
+
+        ``tau`` is an array (n,), held constant (the whole run stays in Rust), or a function
+        ``tau(t, q, qd) -> (n,)``, called at each of the four stages of a step. Returns a
+        :class:`~robokin.dynamics.Trajectory` with ``.t``, ``.q``, ``.qd``, ``.qdd``, ``.tau``."""
+        if not isinstance(dt, int | float | np.integer | np.floating) or isinstance(dt, bool):
+            raise InputTypeError(f"dt must be a number, got {dt!r}")
+        d = self._chain.simulate(q0, qd0, tau, span(t_span), float(dt), gravity_vector(gravity))
+        return Trajectory(d["t"], d["q"], d["qd"], d["qdd"], d["tau"])
+
     def within_limits(self, q: ArrayLike) -> np.ndarray | bool:
         """Whether each configuration lies within the joint limits, shape (...)."""
         q = _array(q, "q")
@@ -419,18 +506,26 @@ def _array(x: ArrayLike, name: str) -> np.ndarray:
 
 def _broadcast(q: ArrayLike, other: ArrayLike, name: str) -> tuple[ArrayLike, ArrayLike]:
     """Broadcasts the leading shapes of two per-configuration arguments when they differ."""
-    qa, oa = _array(q, "q"), _array(other, name)
-    if qa.ndim >= 1 and oa.ndim >= 1 and qa.shape[:-1] != oa.shape[:-1]:
-        try:
-            lead = np.broadcast_shapes(qa.shape[:-1], oa.shape[:-1])
-        except ValueError:
-            raise InputError(
-                f"the leading shapes of q {qa.shape} and {name} {oa.shape} do not broadcast"
-            ) from None
-        qa = np.broadcast_to(qa, lead + qa.shape[-1:])
-        oa = np.broadcast_to(oa, lead + oa.shape[-1:])
-        return np.ascontiguousarray(qa, dtype=float), np.ascontiguousarray(oa, dtype=float)
+    q, other = _broadcast_all(q, **{name: other})
     return q, other
+
+
+def _broadcast_all(q: ArrayLike, **others: ArrayLike) -> list[ArrayLike]:
+    """``q`` and the other per-configuration arguments, their leading shapes broadcast when
+    they differ (each keeps its last axis)."""
+    arrays = {"q": _array(q, "q")} | {k: _array(v, k) for k, v in others.items()}
+    leads = {a.shape[:-1] for a in arrays.values() if a.ndim >= 1}
+    if len(leads) > 1 and all(a.ndim >= 1 for a in arrays.values()):
+        try:
+            lead = np.broadcast_shapes(*leads)
+        except ValueError:
+            shapes = " and ".join(f"{k} {a.shape}" for k, a in arrays.items())
+            raise InputError(f"the leading shapes of {shapes} do not broadcast") from None
+        return [
+            np.ascontiguousarray(np.broadcast_to(a, lead + a.shape[-1:]), dtype=float)
+            for a in arrays.values()
+        ]
+    return [q, *others.values()]
 
 
 def _rebuild_table(table: DHTable, name: str | None, params: dict[str, float]) -> Robot:

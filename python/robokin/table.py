@@ -681,7 +681,8 @@ def _transform(spec: dict[str, list[Any]], what: str, env: dict[str, float]) -> 
     return m
 
 
-_JOINT_KEYS = {"type", "theta", "d", "a", "alpha", "qlim", "name", "mass", "com", "inertia"}
+_INERTIAL_KEYS = ("mass", "com", "inertia", "motor_inertia", "gear_ratio", "viscous", "coulomb")
+_JOINT_KEYS = {"type", "theta", "d", "a", "alpha", "qlim", "name", *_INERTIAL_KEYS}
 _TOP_KEYS = {
     "name",
     "description",
@@ -700,7 +701,8 @@ def parse_toml(text: str) -> DHTable:
     ``convention``, ``home``, ``[params]``, ``[tool]``/``[base]`` (xyz, rpy) and ``[[joints]]``
     with ``type`` ("R", "P" or "fixed"), ``theta``, ``d``, ``a``, ``alpha`` (numbers or
     expressions; for R the θ value is the offset, for P the d value), ``qlim``, ``name``,
-    ``mass``, ``com``, ``inertia``."""
+    ``mass``, ``com``, ``inertia`` and the drive's ``motor_inertia``, ``gear_ratio``,
+    ``viscous``, ``coulomb`` (see :class:`robokin.links.Revolute`)."""
     if not isinstance(text, str):
         raise TableError(f"a TOML model must be text, got {type(text).__name__}")
     try:
@@ -742,15 +744,15 @@ def parse_toml(text: str) -> DHTable:
         kind = {"revolute": "R", "prismatic": "P", "r": "R", "p": "P"}.get(kind.lower(), kind)
         if kind not in ("R", "P", "fixed"):
             raise TableError(f"{where}: type must be 'R', 'P' or 'fixed', got {j.get('type')!r}")
-        if kind == "fixed" and set(j) & {"qlim", "name", "mass", "com", "inertia"}:
-            extra = ", ".join(sorted(set(j) & {"qlim", "name", "mass", "com", "inertia"}))
+        if kind == "fixed" and set(j) & {"qlim", "name", *_INERTIAL_KEYS}:
+            extra = ", ".join(sorted(set(j) & {"qlim", "name", *_INERTIAL_KEYS}))
             raise TableError(f"{where}: a fixed row has no joint, so {extra} does not apply")
         cells = {c: _toml_cell(j.get(c, 0), c, where) for c in COLUMNS}
         if kind != "fixed":
             col = "theta" if kind == "R" else "d"
             c = cells[col]
             cells[col] = Cell(c.text, c.constant, f"q{sum(r.kind != 'fixed' for r in rows) + 1}")
-        inertial = {k: j[k] for k in ("mass", "com", "inertia") if k in j}
+        inertial = {k: j[k] for k in _INERTIAL_KEYS if k in j}
         qlim = j.get("qlim")
         if qlim is not None:
             if (

@@ -17,6 +17,8 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList};
 
+mod dynamics;
+
 use robokin::batch::for_each_config;
 use robokin::kinematics::{ee_velocity, fk, fk_all_into, jacobian_into, joint_torques_into};
 use robokin::singularity::{self, Task};

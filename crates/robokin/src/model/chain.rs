@@ -1,3 +1,4 @@
+use super::inertial::{Body, LinkInertia, Mat3};
 use super::ModelError;
 use crate::spatial::{Transform, Vec3};
 
@@ -122,6 +123,10 @@ pub struct Chain {
     steps: Vec<Step>,
     /// `link_n · tool`: from the last moving frame to the tool.
     last_step: Transform,
+    /// Each link's inertial data and drive as given (all empty for a kinematic model).
+    inertias: Vec<LinkInertia>,
+    /// The same in the moving frames, or which link lacks what the dynamics need.
+    bodies: Result<Vec<Body>, ModelError>,
 }
 
 /// How far from orthonormal a user-given rotation may be.
@@ -164,13 +169,94 @@ impl Chain {
             prev_link = j.link;
         }
         let last_step = prev_link.compose(&tool);
-        Ok(Chain {
+        let inertias = vec![LinkInertia::default(); joints.len()];
+        let mut chain = Chain {
             base,
             joints,
             tool,
             steps,
             last_step,
-        })
+            inertias: Vec::new(),
+            bodies: Ok(Vec::new()),
+        };
+        chain.bodies = chain.bodies_of(&inertias);
+        chain.inertias = inertias;
+        Ok(chain)
+    }
+
+    /// The same chain with inertial data and drives, one per joint (validated: see
+    /// [`LinkInertia::check`]).
+    pub fn with_inertias(mut self, inertias: Vec<LinkInertia>) -> Result<Chain, ModelError> {
+        if inertias.len() != self.n() {
+            return Err(ModelError(format!(
+                "inertial data for {} links given, but the chain has {} joints",
+                inertias.len(),
+                self.n()
+            )));
+        }
+        for (i, l) in inertias.iter().enumerate() {
+            l.check()
+                .map_err(|e| ModelError(format!("{}: {e}", self.who(i))))?;
+        }
+        self.bodies = self.bodies_of(&inertias);
+        self.inertias = inertias;
+        Ok(self)
+    }
+
+    fn who(&self, i: usize) -> String {
+        format!("link {} ('{}')", i + 1, self.joints[i].name)
+    }
+
+    /// Maps each link's data from the user's link frame into its joint's moving frame:
+    /// `c' = L c`, `I' = R I Rᵀ` with `link_i = (R, p) = L`.
+    fn bodies_of(&self, inertias: &[LinkInertia]) -> Result<Vec<Body>, ModelError> {
+        let mut bodies = Vec::with_capacity(inertias.len());
+        for (i, (l, j)) in inertias.iter().zip(&self.joints).enumerate() {
+            let Some(mass) = l.mass else {
+                return Err(ModelError(format!(
+                    "{} has no mass: the dynamics need the mass and centre of mass of every link",
+                    self.who(i)
+                )));
+            };
+            let Some(com) = l.com else {
+                return Err(ModelError(format!(
+                    "{} has a mass but no centre of mass (com): the dynamics need both",
+                    self.who(i)
+                )));
+            };
+            let ic = l.inertia.unwrap_or([[0.0; 3]; 3]);
+            let r = &j.link.r;
+            let inertia: Mat3 = std::array::from_fn(|a| {
+                std::array::from_fn(|b| {
+                    let mut s = 0.0;
+                    for (x, row) in ic.iter().enumerate() {
+                        for (y, v) in row.iter().enumerate() {
+                            s += r[a][x] * v * r[b][y];
+                        }
+                    }
+                    s
+                })
+            });
+            bodies.push(Body {
+                mass,
+                com: j.link.compose(&Transform::translation(com)).p,
+                inertia,
+                armature: l.drive.reflected_inertia(),
+                viscous: l.drive.viscous,
+                coulomb: l.drive.coulomb,
+            });
+        }
+        Ok(bodies)
+    }
+
+    /// The links' inertial data as given.
+    pub fn inertias(&self) -> &[LinkInertia] {
+        &self.inertias
+    }
+
+    /// The links in the moving frames, or an error naming the first link without enough data.
+    pub fn bodies(&self) -> Result<&[Body], &ModelError> {
+        self.bodies.as_deref()
     }
 
     /// Joint `i`'s moving frame, given joint `i − 1`'s (or the base frame for `i = 0`).

@@ -3,9 +3,11 @@
 
 mod chain;
 mod dh;
+mod inertial;
 
 pub use chain::{Chain, Joint, JointKind};
 pub use dh::{chain_from_dh, Convention, DhRow};
+pub use inertial::{Body, Drive, LinkInertia, Mat3};
 
 /// A model that cannot be built, with the reason in words.
 #[derive(Debug, Clone, PartialEq)]

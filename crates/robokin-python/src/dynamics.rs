@@ -1,0 +1,389 @@
+//! Bindings of the dynamics: inertial data in, torques, matrices, accelerations, energies and
+//! simulated motions out.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use numpy::PyArrayMethods;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use robokin::dynamics::{rk4, Dynamics, SimulateError, Workspace};
+use robokin::model::{Drive, LinkInertia, Mat3};
+
+use super::{
+    batch, input_error, internal_error, no_panic, output, robokin_error, shape_str, Arr, PyChain,
+};
+
+/// One link's inertial data as Python hands it over:
+/// (mass, com, inertia 3×3, motor_inertia, gear_ratio, viscous, coulomb).
+type InertiaArgs = (
+    Option<f64>,
+    Option<[f64; 3]>,
+    Option<Mat3>,
+    f64,
+    f64,
+    f64,
+    f64,
+);
+
+fn link_inertia(a: InertiaArgs) -> LinkInertia {
+    let (mass, com, inertia, motor_inertia, gear_ratio, viscous, coulomb) = a;
+    LinkInertia {
+        mass,
+        com,
+        inertia,
+        drive: Drive {
+            motor_inertia,
+            gear_ratio,
+            viscous,
+            coulomb,
+        },
+    }
+}
+
+impl PyChain {
+    fn dynamics(&self, py: Python<'_>) -> PyResult<Dynamics<'_>> {
+        Dynamics::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))
+    }
+}
+
+/// The error for configuration `bad` of a batch of shape `leading` whose mass matrix is
+/// singular.
+fn singular_error(py: Python<'_>, leading: &[usize], bad: usize) -> PyErr {
+    let mut idx = Vec::with_capacity(leading.len());
+    let mut rest = bad;
+    for &d in leading.iter().rev() {
+        idx.push((rest % d).to_string());
+        rest /= d;
+    }
+    idx.reverse();
+    let at = if idx.is_empty() {
+        String::new()
+    } else {
+        format!(" at q[{}]", idx.join(", "))
+    };
+    robokin_error(
+        py,
+        "ModelError",
+        format!(
+            "the mass matrix is singular{at}: a joint moves no mass (e.g. a point mass on its \
+             axis) and has no motor_inertia"
+        ),
+    )
+}
+
+#[pymethods]
+impl PyChain {
+    /// Checks one link's inertial data, raising ModelError with the reason.
+    #[staticmethod]
+    fn check_inertia(py: Python<'_>, link: InertiaArgs) -> PyResult<()> {
+        link_inertia(link)
+            .check()
+            .map_err(|e| robokin_error(py, "ModelError", e))
+    }
+
+    /// This chain with inertial data for each joint's link, see `check_inertia`.
+    fn with_inertias(&self, py: Python<'_>, links: Vec<InertiaArgs>) -> PyResult<PyChain> {
+        let links = links.into_iter().map(link_inertia).collect();
+        PyChain::new(py, self.chain.clone().with_inertias(links))
+    }
+
+    /// τ = D q̈ + C q̇ + g + τ_f (+ Jᵀ F for a tool wrench F), shape (..., n).
+    #[pyo3(signature = (q, qd, qdd, gravity, wrench=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        gravity: [f64; 3],
+        wrench: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
+        let qdd = self.paired(&c, qdd, "qdd", n, &self.what())?;
+        let w = match wrench {
+            Some(w) if !w.is_none() => {
+                Some(self.paired(&c, w, "wrench", 6, "[fx, fy, fz, mx, my, mz]")?)
+            }
+            _ => None,
+        };
+        let (qds, qdds, ws) = (&*qd.data, &*qdd.data, w.as_ref().map(|w| &*w.data));
+        batch(
+            py,
+            &c,
+            &[n],
+            || Workspace::new(n),
+            |scratch, k, q, o| {
+                let s = k * n..(k + 1) * n;
+                let f = ws.map(|w| {
+                    let mut f = [0.0; 6];
+                    f.copy_from_slice(&w[6 * k..6 * k + 6]);
+                    f
+                });
+                dy.inverse_dynamics(
+                    scratch,
+                    &q[s.clone()],
+                    &qds[s.clone()],
+                    &qdds[s],
+                    gravity,
+                    f.as_ref(),
+                    o,
+                );
+            },
+        )
+    }
+
+    /// The mass matrix D(q), shape (..., n, n).
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        batch(
+            py,
+            &c,
+            &[n, n],
+            || Workspace::new(n),
+            |scratch, k, q, o| dy.mass_matrix(scratch, &q[k * n..(k + 1) * n], o),
+        )
+    }
+
+    /// The Coriolis matrix C(q, q̇) (Christoffel form), shape (..., n, n).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
+        let qds = &*qd.data;
+        batch(
+            py,
+            &c,
+            &[n, n],
+            || Workspace::new(n),
+            |scratch, k, q, o| {
+                let s = k * n..(k + 1) * n;
+                dy.coriolis_matrix(scratch, &q[s.clone()], &qds[s], o)
+            },
+        )
+    }
+
+    /// g(q), shape (..., n).
+    fn gravity_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        gravity: [f64; 3],
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        batch(
+            py,
+            &c,
+            &[n],
+            || Workspace::new(n),
+            |scratch, k, q, o| dy.gravity_torque(scratch, &q[k * n..(k + 1) * n], gravity, o),
+        )
+    }
+
+    /// q̈ = D⁻¹ (τ − C q̇ − g − τ_f), shape (..., n).
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        gravity: [f64; 3],
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
+        let tau = self.paired(&c, tau, "tau", n, &self.what())?;
+        let (qds, taus) = (&*qd.data, &*tau.data);
+        let bad = AtomicUsize::new(usize::MAX);
+        let out = batch(
+            py,
+            &c,
+            &[n],
+            || Workspace::new(n),
+            |scratch, k, q, o| {
+                let s = k * n..(k + 1) * n;
+                if dy
+                    .forward_dynamics(
+                        scratch,
+                        &q[s.clone()],
+                        &qds[s.clone()],
+                        &taus[s],
+                        gravity,
+                        o,
+                    )
+                    .is_err()
+                {
+                    bad.fetch_min(k, Ordering::Relaxed);
+                    o.fill(f64::NAN);
+                }
+            },
+        )?;
+        match bad.into_inner() {
+            usize::MAX => Ok(out),
+            k => Err(singular_error(py, &c.leading, k)),
+        }
+    }
+
+    /// ½ q̇ᵀ D q̇, shape (...).
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
+        let qds = &*qd.data;
+        batch(
+            py,
+            &c,
+            &[],
+            || Workspace::new(n),
+            |scratch, k, q, o| {
+                let s = k * n..(k + 1) * n;
+                o[0] = dy.kinetic_energy(scratch, &q[s.clone()], &qds[s]);
+            },
+        )
+    }
+
+    /// −Σ m_i gᵀ c_i, shape (...).
+    fn potential_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        gravity: [f64; 3],
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        batch(
+            py,
+            &c,
+            &[],
+            || (),
+            |_, k, q, o| o[0] = dy.potential_energy(&q[k * n..(k + 1) * n], gravity),
+        )
+    }
+
+    /// RK4 from (q0, qd0) over t_span in steps of dt under `tau`: an array (n,) held constant
+    /// (the whole run in Rust), or a callable tau(t, q, qd) -> (n,) asked at every stage.
+    /// Returns a dict of arrays t (k,), q, qd, qdd, tau (k, n).
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'py, PyAny>,
+        qd0: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        t_span: (f64, f64),
+        dt: f64,
+        gravity: [f64; 3],
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let dy = self.dynamics(py)?;
+        let n = self.chain.n();
+        let c = self.q(q0)?;
+        if !c.leading.is_empty() {
+            return Err(input_error(
+                py,
+                format!(
+                    "simulate runs one motion: q0 must have shape ({n},), got {}",
+                    shape_str(&[c.leading.clone(), vec![n]].concat())
+                ),
+            ));
+        }
+        let v = super::configs(qd0, n, "qd0", &self.what())?;
+        if !v.leading.is_empty() {
+            return Err(input_error(
+                py,
+                format!("qd0 must have shape ({n},) like q0"),
+            ));
+        }
+        let (q0, qd0) = (c.data.to_vec(), v.data.to_vec());
+        let mut ws = Workspace::new(n);
+        let result = if tau.is_callable() {
+            let what = self.what();
+            let call = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| -> PyResult<()> {
+                let (qa, _) = output(py, &[], &[n]);
+                let (va, _) = output(py, &[], &[n]);
+                unsafe { qa.as_slice_mut() }?.copy_from_slice(q);
+                unsafe { va.as_slice_mut() }?.copy_from_slice(qd);
+                let r = tau.call1((t, qa, va))?;
+                let got = super::configs(&r, n, "tau(t, q, qd)", &what)?;
+                if !got.leading.is_empty() {
+                    return Err(input_error(
+                        py,
+                        format!("tau(t, q, qd) must return shape ({n},)"),
+                    ));
+                }
+                out.copy_from_slice(&got.data);
+                Ok(())
+            };
+            no_panic(|| rk4(&dy, &mut ws, &q0, &qd0, t_span, dt, gravity, call))
+        } else {
+            let t = super::configs(tau, n, "tau", &self.what())?;
+            if !t.leading.is_empty() {
+                return Err(input_error(
+                    py,
+                    format!("tau must have shape ({n},) or be a function tau(t, q, qd)"),
+                ));
+            }
+            let tau = t.data.to_vec();
+            py.detach(|| {
+                no_panic(|| {
+                    rk4(
+                        &dy,
+                        &mut ws,
+                        &q0,
+                        &qd0,
+                        t_span,
+                        dt,
+                        gravity,
+                        |_, _, _, out| {
+                            out.copy_from_slice(&tau);
+                            Ok(())
+                        },
+                    )
+                })
+            })
+        }
+        .map_err(|msg| internal_error(py, msg))?;
+        let traj = result.map_err(|e| match e {
+            SimulateError::Input(msg) => input_error(py, msg),
+            SimulateError::Torque(err) => err,
+            SimulateError::Singular { t } => robokin_error(
+                py,
+                "ModelError",
+                format!("the mass matrix became singular at t = {t}"),
+            ),
+        })?;
+        let k = traj.t.len();
+        let d = PyDict::new(py);
+        let array = |data: &[f64], tail: &[usize]| {
+            let (arr, out) = output(py, &[k], tail);
+            out.copy_from_slice(data);
+            arr
+        };
+        d.set_item("t", array(&traj.t, &[]))?;
+        d.set_item("q", array(&traj.q, &[n]))?;
+        d.set_item("qd", array(&traj.qd, &[n]))?;
+        d.set_item("qdd", array(&traj.qdd, &[n]))?;
+        d.set_item("tau", array(&traj.tau, &[n]))?;
+        Ok(d)
+    }
+}

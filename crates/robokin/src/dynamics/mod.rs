@@ -1,0 +1,277 @@
+//! Rigid-body dynamics of the chain: `D(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇) = τ + Jᵀ F`.
+//!
+//! Everything is computed with spatial vectors in base coordinates, referred to the base
+//! origin (Featherstone's "ground" formulation): motions `(ω, v)`, forces `(n, f)`. Joint `i`'s
+//! axis is the motion `S_i = (z_i, o_i × z_i)` (revolute) or `(0, z_i)` (prismatic), link `i`'s
+//! velocity `v_i = Σ_{j ≤ i} S_j q̇_j`, and `Ṡ_i = v_i × S_i`.
+//!
+//! - [`Dynamics::inverse_dynamics`]: the recursive Newton–Euler algorithm (RNEA), O(n).
+//! - [`Dynamics::mass_matrix`]: the composite rigid-body algorithm (CRBA),
+//!   `D_ij = S_iᵀ I^c_{max(i,j)} S_j` with `I^c_k = Σ_{b ≥ k} I_b`.
+//! - [`Dynamics::coriolis_matrix`]: the Christoffel-consistent factorisation of Echeandia &
+//!   Wensing (2021), `C = Σ_b J_bᵀ (I_b J̇_b + B_b J_b)` with
+//!   `B(I, v) = ½ (v×* I − I v× + (I v)⊼)`, `(f⊼) u = u ×* f`, so that `Ḋ − 2C` is skew.
+//! - [`Dynamics::forward_dynamics`]: `q̈ = D⁻¹ (τ − RNEA(q, q̇, 0))` by Cholesky, which for the
+//!   arms of this library (n ≤ 7 or so) costs less than the articulated-body algorithm.
+//!
+//! Drives: the reflected rotor inertia `G² Jm` of each joint adds to `D`'s diagonal (as
+//! Pinocchio's `armature`); friction `τ_f = B q̇ + Tc sign(q̇)` is added by the inverse dynamics
+//! and subtracted (as part of the bias) by the forward dynamics. `C` and `g` carry no friction.
+//!
+//! The tool wrench `F = [f; m]` is the wrench the tool exerts on the environment at the tool
+//! origin, in base coordinates: the torques that balance it are `Jᵀ F`, as in
+//! [`crate::kinematics::joint_torques_into`]. Nothing here allocates: scratch lives in a
+//! [`Workspace`].
+
+mod coriolis;
+mod crba;
+mod rnea;
+mod simulate;
+
+pub use simulate::{rk4, SimulateError, Trajectory};
+
+use crate::model::{Body, Chain, JointKind, ModelError};
+use crate::spatial::{add, cross, dot, scale, Vec3};
+
+/// A spatial motion `(ω, v)` or force `(n, f)`.
+pub type Vec6 = [f64; 6];
+type Mat6 = [[f64; 6]; 6];
+
+#[inline(always)]
+fn top(x: &Vec6) -> Vec3 {
+    [x[0], x[1], x[2]]
+}
+
+#[inline(always)]
+fn bottom(x: &Vec6) -> Vec3 {
+    [x[3], x[4], x[5]]
+}
+
+#[inline(always)]
+fn join(a: Vec3, b: Vec3) -> Vec6 {
+    [a[0], a[1], a[2], b[0], b[1], b[2]]
+}
+
+#[inline(always)]
+fn add6(a: &Vec6, b: &Vec6) -> Vec6 {
+    std::array::from_fn(|k| a[k] + b[k])
+}
+
+#[inline(always)]
+fn axpy6(a: &Vec6, s: f64, b: &Vec6) -> Vec6 {
+    std::array::from_fn(|k| a[k] + s * b[k])
+}
+
+#[inline(always)]
+fn dot6(a: &Vec6, b: &Vec6) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+/// Motion cross motion: `(ω, v) × (ω', v') = (ω × ω', ω × v' + v × ω')`.
+#[inline(always)]
+fn cross_motion(m: &Vec6, x: &Vec6) -> Vec6 {
+    let (w, v) = (top(m), bottom(m));
+    join(cross(w, top(x)), add(cross(w, bottom(x)), cross(v, top(x))))
+}
+
+/// Motion cross force: `(ω, v) ×* (n, f) = (ω × n + v × f, ω × f)`.
+#[inline(always)]
+fn cross_force(m: &Vec6, f: &Vec6) -> Vec6 {
+    let (w, v) = (top(m), bottom(m));
+    join(
+        add(cross(w, top(f)), cross(v, bottom(f))),
+        cross(w, bottom(f)),
+    )
+}
+
+/// A spatial inertia about the base origin: mass `m`, first moment `h = m c`, rotational
+/// inertia `i` about the origin. Applied to a motion it gives the momentum
+/// `(i ω + h × v, m v − h × ω)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Inertia {
+    m: f64,
+    h: Vec3,
+    i: [[f64; 3]; 3],
+}
+
+impl Inertia {
+    /// Body `b`, whose moving frame is `(r, p)` in the base.
+    #[inline(always)]
+    fn of(b: &Body, t: &crate::spatial::Transform) -> Inertia {
+        let c = add(t.rotate(b.com), t.p);
+        let r = &t.r;
+        let ic = &b.inertia;
+        let cc = dot(c, c);
+        let i = std::array::from_fn(|x| {
+            std::array::from_fn(|y| {
+                let mut s = 0.0;
+                for (u, row) in ic.iter().enumerate() {
+                    let ru = r[x][u];
+                    s += ru * (row[0] * r[y][0] + row[1] * r[y][1] + row[2] * r[y][2]);
+                }
+                s + b.mass * (if x == y { cc } else { 0.0 } - c[x] * c[y])
+            })
+        });
+        Inertia {
+            m: b.mass,
+            h: scale(c, b.mass),
+            i,
+        }
+    }
+
+    #[inline(always)]
+    fn apply(&self, x: &Vec6) -> Vec6 {
+        let (w, v) = (top(x), bottom(x));
+        let i = &self.i;
+        let iw = [
+            i[0][0] * w[0] + i[0][1] * w[1] + i[0][2] * w[2],
+            i[1][0] * w[0] + i[1][1] * w[1] + i[1][2] * w[2],
+            i[2][0] * w[0] + i[2][1] * w[1] + i[2][2] * w[2],
+        ];
+        join(
+            add(iw, cross(self.h, v)),
+            crate::spatial::sub(scale(v, self.m), cross(self.h, w)),
+        )
+    }
+
+    #[inline(always)]
+    fn add_assign(&mut self, o: &Inertia) {
+        self.m += o.m;
+        self.h = add(self.h, o.h);
+        for (a, b) in self.i.iter_mut().zip(&o.i) {
+            for (x, y) in a.iter_mut().zip(b) {
+                *x += y;
+            }
+        }
+    }
+}
+
+/// Preallocated scratch for the dynamics of chains of up to `n` joints.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    axis: Vec<Vec6>,
+    vel: Vec<Vec6>,
+    force: Vec<Vec6>,
+    inertia: Vec<Inertia>,
+    b: Vec<Mat6>,
+    mat: Vec<f64>,
+    vecn: Vec<f64>,
+}
+
+impl Workspace {
+    pub fn new(n: usize) -> Workspace {
+        Workspace {
+            axis: vec![[0.0; 6]; n],
+            vel: vec![[0.0; 6]; n],
+            force: vec![[0.0; 6]; n],
+            inertia: vec![Inertia::default(); n],
+            b: vec![[[0.0; 6]; 6]; n],
+            mat: vec![0.0; n * n],
+            vecn: vec![0.0; n],
+        }
+    }
+}
+
+/// The mass matrix is not positive definite at this configuration: some joint moves no mass
+/// (a point mass on its axis, say) and has no rotor inertia either.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SingularMassMatrix;
+
+/// A chain with inertial data for every link: the dynamics' view of it.
+#[derive(Clone, Copy, Debug)]
+pub struct Dynamics<'a> {
+    chain: &'a Chain,
+    bodies: &'a [Body],
+}
+
+impl<'a> Dynamics<'a> {
+    /// Fails, naming the link, when a link lacks its mass or centre of mass.
+    pub fn new(chain: &'a Chain) -> Result<Dynamics<'a>, ModelError> {
+        let bodies = chain.bodies().map_err(Clone::clone)?;
+        Ok(Dynamics { chain, bodies })
+    }
+
+    pub fn n(&self) -> usize {
+        self.chain.n()
+    }
+
+    pub fn chain(&self) -> &Chain {
+        self.chain
+    }
+
+    /// The forward pass shared by all algorithms: each joint's axis and each link's inertia
+    /// (and velocity, given `qd`) in base coordinates.
+    #[inline(always)]
+    fn sweep(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        qd: Option<&[f64]>,
+    ) -> crate::spatial::Transform {
+        let n = self.n();
+        assert!(
+            q.len() == n && ws.axis.len() >= n,
+            "q and the workspace must fit the chain"
+        );
+        let mut t = *self.chain.base();
+        let mut v = [0.0; 6];
+        for i in 0..n {
+            t = self.chain.moved(i, &t, q[i]);
+            let z = t.z_axis();
+            let s = match self.chain.joints()[i].kind {
+                JointKind::Revolute => join(z, cross(t.p, z)),
+                JointKind::Prismatic => join([0.0; 3], z),
+            };
+            ws.axis[i] = s;
+            ws.inertia[i] = Inertia::of(&self.bodies[i], &t);
+            if let Some(qd) = qd {
+                v = axpy6(&v, qd[i], &s);
+                ws.vel[i] = v;
+            }
+        }
+        t
+    }
+
+    /// Joint-side friction `B q̇ + Tc sign(q̇)` of joint `i`.
+    #[inline(always)]
+    fn friction(&self, i: usize, qd: f64) -> f64 {
+        let b = &self.bodies[i];
+        let sign = if qd > 0.0 {
+            1.0
+        } else if qd < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        b.viscous * qd + b.coulomb * sign
+    }
+
+    /// Kinetic energy `½ q̇ᵀ D q̇`, the rotors' included.
+    pub fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], qd: &[f64]) -> f64 {
+        self.sweep(ws, q, Some(qd));
+        let mut e = 0.0;
+        for i in 0..self.n() {
+            let v = &ws.vel[i];
+            e += dot6(v, &ws.inertia[i].apply(v)) + self.bodies[i].armature * qd[i] * qd[i];
+        }
+        0.5 * e
+    }
+
+    /// Potential energy `−Σ m_i gᵀ c_i` in the field `gravity` (zero at the base origin).
+    pub fn potential_energy(&self, q: &[f64], gravity: Vec3) -> f64 {
+        let n = self.n();
+        assert_eq!(q.len(), n, "q must have one value per joint");
+        let mut t = *self.chain.base();
+        let mut e = 0.0;
+        for (i, b) in self.bodies.iter().enumerate() {
+            t = self.chain.moved(i, &t, q[i]);
+            e -= b.mass * dot(gravity, add(t.rotate(b.com), t.p));
+        }
+        e
+    }
+}
+
+#[inline(always)]
+fn mat6_zero() -> Mat6 {
+    [[0.0; 6]; 6]
+}

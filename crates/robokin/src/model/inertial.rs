@@ -1,0 +1,238 @@
+//! Inertial data of the links and drives of the joints, validated.
+//!
+//! A link carries its mass, the centre of mass in its own (the user's) frame and the inertia
+//! tensor about the centre of mass in that frame; a joint's drive carries the rotor inertia
+//! `Jm` with the gear ratio `G` (reflected inertia `G² Jm`, added to the mass matrix's diagonal),
+//! viscous friction `B` and Coulomb friction `Tc`: `τ_f = B q̇ + Tc sign(q̇)`, on the joint side.
+
+use crate::spatial::Vec3;
+
+/// A row-major 3 × 3 matrix.
+pub type Mat3 = [[f64; 3]; 3];
+
+/// The inertial data of one link as given, each part optional (a kinematic model has none).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LinkInertia {
+    pub mass: Option<f64>,
+    pub com: Option<Vec3>,
+    /// About the centre of mass; `None` is a point mass.
+    pub inertia: Option<Mat3>,
+    pub drive: Drive,
+}
+
+/// The drive of a joint: rotor inertia `motor_inertia` behind a gear of ratio `gear_ratio`
+/// (joint side `gear_ratio² · motor_inertia`), and joint-side viscous and Coulomb friction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    pub motor_inertia: f64,
+    pub gear_ratio: f64,
+    pub viscous: f64,
+    pub coulomb: f64,
+}
+
+impl Default for Drive {
+    fn default() -> Self {
+        Drive {
+            motor_inertia: 0.0,
+            gear_ratio: 1.0,
+            viscous: 0.0,
+            coulomb: 0.0,
+        }
+    }
+}
+
+impl Drive {
+    /// `G² Jm`: the rotor inertia as the joint feels it.
+    pub fn reflected_inertia(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.motor_inertia
+    }
+}
+
+/// One link as the dynamics sees it: inertial data moved into its joint's moving frame (the
+/// frame the algorithms work in), and the joint's drive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    pub mass: f64,
+    /// Centre of mass in the joint's moving frame.
+    pub com: Vec3,
+    /// Inertia about the centre of mass, axes of the joint's moving frame.
+    pub inertia: Mat3,
+    /// `G² Jm`.
+    pub armature: f64,
+    pub viscous: f64,
+    pub coulomb: f64,
+}
+
+/// How far the checks tolerate rounding, relative to the size of the tensor.
+const REL_TOL: f64 = 1e-9;
+
+impl LinkInertia {
+    /// Checks that the data describe a physical body and drive; the error says what is wrong.
+    pub fn check(&self) -> Result<(), String> {
+        let finite = |what: &str, xs: &[f64]| {
+            if xs.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(format!("{what} must be finite, got {xs:?}"))
+            }
+        };
+        if let Some(m) = self.mass {
+            finite("mass", &[m])?;
+            if m < 0.0 {
+                return Err(format!(
+                    "mass must be > 0 (or 0 for a massless link), got {m}"
+                ));
+            }
+        }
+        if let Some(c) = self.com {
+            finite("com", &c)?;
+        }
+        if let Some(i) = &self.inertia {
+            finite("inertia", i.as_flattened())?;
+            check_inertia(i)?;
+            let zero = i.as_flattened().iter().all(|&x| x == 0.0);
+            if self.mass == Some(0.0) && !zero {
+                return Err(
+                    "mass must be > 0 for a link with a non-zero inertia, got 0 \
+                            (a massless link has no inertia either)"
+                        .into(),
+                );
+            }
+        }
+        let d = &self.drive;
+        finite(
+            "motor_inertia, gear_ratio, viscous and coulomb",
+            &[d.motor_inertia, d.gear_ratio, d.viscous, d.coulomb],
+        )?;
+        for (what, v) in [
+            ("motor_inertia", d.motor_inertia),
+            ("viscous", d.viscous),
+            ("coulomb", d.coulomb),
+        ] {
+            if v < 0.0 {
+                return Err(format!("{what} must be >= 0, got {v}"));
+            }
+        }
+        if d.gear_ratio == 0.0 {
+            return Err("gear_ratio must not be 0".into());
+        }
+        Ok(())
+    }
+}
+
+/// Symmetric, positive semidefinite, and the principal moments satisfy the triangle
+/// inequality (each at most the sum of the other two), as every rigid body's do.
+fn check_inertia(i: &Mat3) -> Result<(), String> {
+    let scale = i.as_flattened().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let tol = REL_TOL * scale;
+    for (a, b) in [(0, 1), (0, 2), (1, 2)] {
+        if (i[a][b] - i[b][a]).abs() > tol {
+            return Err(format!("inertia must be symmetric, got {i:?}"));
+        }
+    }
+    let diagonal = i[0][1].abs() <= tol && i[0][2].abs() <= tol && i[1][2].abs() <= tol;
+    let (moments, names) = if diagonal {
+        ([i[0][0], i[1][1], i[2][2]], ["Ixx", "Iyy", "Izz"])
+    } else {
+        (symmetric_eigenvalues(i), ["I1", "I2", "I3"])
+    };
+    if let Some(k) = (0..3).find(|&k| moments[k] < -tol) {
+        return Err(format!(
+            "inertia must be positive semidefinite, but {} = {} < 0 (principal moments {moments:?})",
+            names[k], moments[k]
+        ));
+    }
+    for k in 0..3 {
+        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+        let (a, b) = (a.min(b), a.max(b));
+        if moments[a] + moments[b] < moments[k] - tol {
+            return Err(format!(
+                "inertia violates the triangle inequality {} + {} >= {} of its principal \
+                 moments ({} + {} < {}); a moment about an axis alone (a rotor's, say) \
+                 belongs in motor_inertia",
+                names[a], names[b], names[k], moments[a], moments[b], moments[k]
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Eigenvalues of a symmetric 3 × 3 matrix, ascending (the trigonometric closed form).
+fn symmetric_eigenvalues(a: &Mat3) -> [f64; 3] {
+    let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+    let p2 = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    if p == 0.0 {
+        return [q; 3];
+    }
+    let b: Mat3 = std::array::from_fn(|r| {
+        std::array::from_fn(|c| (a[r][c] - if r == c { q } else { 0.0 }) / p)
+    });
+    let det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
+        - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
+        + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+    let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+    let hi = q + 2.0 * p * phi.cos();
+    let lo = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    [lo, 3.0 * q - hi - lo, hi]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn link(mass: f64, inertia: Mat3) -> LinkInertia {
+        LinkInertia {
+            mass: Some(mass),
+            com: Some([0.0; 3]),
+            inertia: Some(inertia),
+            drive: Drive::default(),
+        }
+    }
+
+    #[test]
+    fn eigenvalues_of_a_rotated_diagonal_tensor() {
+        // R diag(1, 2, 4) Rᵀ with R a rotation about (1, 1, 1)/√3 by 0.7.
+        let (s, c) = 0.7f64.sin_cos();
+        let k = [1.0 / 3f64.sqrt(); 3];
+        let r: Mat3 = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let kx = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
+                let k2: f64 = (0..3).map(|m| kx[i][m] * kx[m][j]).sum();
+                f64::from(u8::from(i == j)) + s * kx[i][j] + (1.0 - c) * k2
+            })
+        });
+        let d = [1.0, 2.0, 4.0];
+        let a: Mat3 = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|m| r[i][m] * d[m] * r[j][m]).sum())
+        });
+        let e = symmetric_eigenvalues(&a);
+        for (x, y) in e.iter().zip(d) {
+            assert!((x - y).abs() < 1e-12, "{e:?}");
+        }
+    }
+
+    #[test]
+    fn physical_checks() {
+        let diag = |a, b, c| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
+        assert!(link(1.0, diag(1.0, 1.0, 2.0)).check().is_ok()); // a thin disc: equality
+        let e = link(1.0, diag(1.0, 1.0, 5.0)).check().unwrap_err();
+        assert!(e.contains("Ixx + Iyy >= Izz"), "{e}");
+        let e = link(1.0, diag(-1.0, 1.0, 1.0)).check().unwrap_err();
+        assert!(e.contains("positive semidefinite"), "{e}");
+        let e = link(0.0, diag(1.0, 1.0, 1.0)).check().unwrap_err();
+        assert!(e.contains("mass must be > 0"), "{e}");
+        assert!(link(0.0, diag(0.0, 0.0, 0.0)).check().is_ok());
+        let e = link(-2.0, diag(1.0, 1.0, 1.0)).check().unwrap_err();
+        assert!(e.contains("mass must be > 0"), "{e}");
+        let mut l = link(1.0, diag(1.0, 1.0, 1.0));
+        l.drive.gear_ratio = 0.0;
+        assert!(l.check().unwrap_err().contains("gear_ratio"));
+        l.drive = Drive {
+            viscous: -1.0,
+            ..Drive::default()
+        };
+        assert!(l.check().unwrap_err().contains("viscous must be >= 0"));
+    }
+}
