@@ -127,23 +127,45 @@ def urdf_path() -> Path:
 
 
 def pinocchio_from_dh(robot: rk.Robot) -> tuple[pin.Model, int]:
-    """A Pinocchio model of a revolute, standard-DH robot, and its tool frame's id.
+    """A Pinocchio model of a DH robot (standard or modified, R, P and fixed rows, base and
+    tool), with its links' inertial data and rotor inertias where robokin has them, and its
+    tool frame's id.
 
-    ``A_i = Rz(θ_i + q_i) Tz(d_i) Tx(a_i) Rx(α_i)``: joint i is an RZ joint placed at
-    ``base · A_1 ⋯ A_{i-1}`` (times ``Rz(θ_i)``), and the tool frame sits on the last joint at
-    ``Tz(d_n) Tx(a_n) Rx(α_n) · tool``."""
-    links = robot.links or []
-    if robot.convention != "standard" or robot.joint_types != "R" * len(links):
-        raise ValueError(f"{robot!r}: only revolute standard-DH chains are supported")
+    Since ``Rz`` and ``Tz`` commute, a row is ``pre · M(q) · post`` with ``M`` an RZ or PZ
+    joint: standard ``A_i = Rz(θ_i) Tz(d_i) · M · Tx(a_i) Rx(α_i)``, modified ``A_i = Rx(α_i)
+    Tx(a_i) Rz(θ_i) Tz(d_i) · M``. Joint i is placed at ``post_{i-1} · pre_i`` (the base, and
+    fixed rows, folded in), link i's frame is ``post_i`` on joint i (its inertia is appended
+    there), and the tool frame sits at ``post_n · tool`` on the last joint."""
+    modified = robot.convention == "modified"
     model = pin.Model()
     model.name = robot.name or "dh"
     parent = 0
     placement = pin.SE3(robot.base)
-    for link, name in zip(links, robot.joint_names, strict=True):
-        _, theta, d, a, alpha = link.row()
-        rz = pin.SE3(pin.utils.rotate("z", theta), np.zeros(3))
-        parent = model.addJoint(parent, pin.JointModelRZ(), placement * rz, name)
-        placement = pin.SE3(pin.utils.rotate("x", alpha), np.array([a, 0.0, d]))
+    armature = []
+    names = iter(robot.joint_names)
+    for link in robot.links or []:
+        kind, theta, d, a, alpha = link.row()
+        rz_tz = pin.SE3(pin.utils.rotate("z", theta), np.array([0.0, 0.0, d]))
+        tx_rx = pin.SE3(pin.utils.rotate("x", alpha), np.array([a, 0.0, 0.0]))
+        if modified:
+            rx_tx = pin.SE3(pin.utils.rotate("x", alpha), np.zeros(3)) * pin.SE3(
+                np.eye(3), np.array([a, 0.0, 0.0])
+            )
+            pre, post = rx_tx * rz_tz, pin.SE3.Identity()
+        else:
+            pre, post = rz_tz, tx_rx
+        if kind == "fixed":
+            placement = placement * pre * post
+            continue
+        joint = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
+        parent = model.addJoint(parent, joint, placement * pre, next(names))
+        if link.mass is not None:
+            com = np.zeros(3) if link.com is None else np.asarray(link.com)
+            inertia = np.zeros((3, 3)) if link.inertia is None else np.asarray(link.inertia)
+            model.appendBodyToJoint(parent, pin.Inertia(link.mass, com, inertia), post)
+        armature.append(link.gear_ratio**2 * link.motor_inertia)
+        placement = post
+    model.armature = np.array(armature)
     tool = pin.Frame("tool", parent, placement * pin.SE3(robot.tool), pin.FrameType.OP_FRAME)
     return model, model.addFrame(tool)
 

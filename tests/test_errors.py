@@ -639,7 +639,11 @@ def test_expression_length_limit():
         (lambda: rk.Revolute(qlim=(1, 2, 3)), "qlim must be a pair (lower, upper)"),
         (lambda: rk.Revolute(qlim=1), "qlim must be a pair (lower, upper)"),
         (lambda: rk.Revolute(qlim=("a", "b")), "qlim must be a pair (lower, upper)"),
-        (lambda: rk.Revolute(mass=-1), "mass must be >= 0, got -1.0"),
+        (lambda: rk.Revolute(mass=-1), "mass must be > 0 (or 0 for a massless link), got -1"),
+        (
+            lambda: rk.Revolute(mass=0, inertia=np.eye(3)),
+            "mass must be > 0 for a link with a non-zero inertia, got 0",
+        ),
         (lambda: rk.Revolute(mass=np.nan), "mass must be finite"),
         (lambda: rk.Revolute(mass="heavy"), "mass must be a real number"),
         (lambda: rk.Revolute(com=[0, 0]), "com must be 3 finite numbers"),
@@ -677,21 +681,15 @@ def test_invalid_links(make, fragment):
 
 
 @pytest.mark.parametrize(
-    "inertia",
+    ("inertia", "fragment"),
     [
-        [-1, -1, -1, 0, 0, 0],
-        pytest.param(
-            [1, 1, 5, 0, 0, 0],
-            marks=bug(
-                "an inertia violating Izz <= Ixx + Iyy is accepted; the triangle-inequality "
-                "check comes with the dynamics issue"
-            ),
-        ),
+        ([-1, -1, -1, 0, 0, 0], "inertia must be positive semidefinite"),
+        ([1, 1, 5, 0, 0, 0], "inertia violates the triangle inequality Ixx + Iyy >= Izz"),
     ],
     ids=["negative", "triangle"],
 )
-def test_physically_invalid_inertia(inertia):
-    expect_error(lambda: rk.Revolute(mass=1, inertia=inertia), ValueError, "inertia")
+def test_physically_invalid_inertia(inertia, fragment):
+    expect_error(lambda: rk.Revolute(mass=1, inertia=inertia), ValueError, fragment)
 
 
 def test_qlim_not_finite_on_both_sides():

@@ -756,7 +756,7 @@ alpha = "pi/2"
 qlim = ["-pi", "pi"]
 mass = 2.5
 com = [0.1, 0, -0.05]
-inertia = [0.1, 0.2, 0.3, 0.01, 0.02, 0.03]
+inertia = [0.2, 0.25, 0.3, 0.01, 0.02, 0.03]
 
 [[joints]]
 type = "fixed"
@@ -779,7 +779,7 @@ mass = 1
 type = "revolute"
 d = "h"
 alpha = "-pi/2"
-inertia = [[0.1, 0.01, 0.02], [0.01, 0.2, 0.03], [0.02, 0.03, 0.3]]
+inertia = [[0.2, 0.01, 0.02], [0.01, 0.25, 0.03], [0.02, 0.03, 0.3]]
 """
 
 
@@ -827,7 +827,7 @@ def test_toml_every_key(tmp_path):
     assert isinstance(fixed, rk.Fixed)
     assert shoulder.mass == 2.5 and slide.mass == 1.0 and last.mass is None
     np.testing.assert_array_equal(shoulder.com, [0.1, 0, -0.05])
-    inertia = [[0.1, 0.01, 0.02], [0.01, 0.2, 0.03], [0.02, 0.03, 0.3]]
+    inertia = [[0.2, 0.01, 0.02], [0.01, 0.25, 0.03], [0.02, 0.03, 0.3]]
     np.testing.assert_array_equal(shoulder.inertia, inertia)  # from the 6-vector
     np.testing.assert_array_equal(last.inertia, inertia)  # from the 3x3 matrix
     assert slide.inertia is None and slide.com is None
@@ -1000,7 +1000,7 @@ def test_toml_zoo_models_load_with_their_data():
         ("[[joints]]\ntype = 'R'\nqlim = 1", "joint 1: qlim"),
         ("[[joints]]\ntype = 'R'\nqlim = [0, 'x']", "joint 1: qlim"),
         ("[[joints]]\ntype = 'R'\nqlim = [1, 0]", "lower <= upper"),
-        ("[[joints]]\ntype = 'R'\nmass = -1", "mass must be >= 0"),
+        ("[[joints]]\ntype = 'R'\nmass = -1", "mass must be > 0"),
         ("[[joints]]\ntype = 'R'\nmass = 'heavy'", "mass must be a real number"),
         ("[[joints]]\ntype = 'R'\ncom = [1, 2]", "com must be 3 finite numbers"),
         (
