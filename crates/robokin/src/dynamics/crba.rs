@@ -65,7 +65,7 @@ fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Singular
         for k in 0..j {
             d -= a[j * n + k] * a[j * n + k];
         }
-        if !(d > 1e-14 * scale) {
+        if d.is_nan() || d <= 1e-14 * scale {
             return Err(SingularMassMatrix);
         }
         let d = d.sqrt();

@@ -250,9 +250,9 @@ impl<'a> Dynamics<'a> {
     pub fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], qd: &[f64]) -> f64 {
         self.sweep(ws, q, Some(qd));
         let mut e = 0.0;
-        for i in 0..self.n() {
+        for (i, &qdi) in qd.iter().enumerate() {
             let v = &ws.vel[i];
-            e += dot6(v, &ws.inertia[i].apply(v)) + self.bodies[i].armature * qd[i] * qd[i];
+            e += dot6(v, &ws.inertia[i].apply(v)) + self.bodies[i].armature * qdi * qdi;
         }
         0.5 * e
     }

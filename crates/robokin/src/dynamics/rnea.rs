@@ -7,6 +7,7 @@ impl Dynamics<'_> {
     /// `τ = D q̈ + C q̇ + g + τ_f + Jᵀ F` into `out[..n]`: the joint torques (forces, for
     /// prismatic joints) that produce `q̈` at `(q, q̇)` under `gravity` while the tool exerts
     /// `wrench = [f; m]` (base coordinates, at the tool origin) on the environment.
+    #[allow(clippy::too_many_arguments)]
     pub fn inverse_dynamics(
         &self,
         ws: &mut Workspace,
