@@ -1,10 +1,11 @@
-"""The ``robokin`` command: forward kinematics, Jacobians and singularity reports of a zoo
-model or a table file, from the shell.
+"""The ``robokin`` command: forward kinematics, Jacobians, singularity reports and inverse
+dynamics of a zoo model or a table file, from the shell.
 
     robokin report                       # the default arm (the assignment's Stanford RRPR)
     robokin fk ur5 --q 0 -pi/2 0 -pi/2 0 0
     robokin jacobian scara.dh --q pi/6,pi/6,1,0 --param l1=0.5
     robokin singularity planar_2r --q 0.3 0
+    robokin dynamics puma560 --q 0 pi/4 -pi 0 pi/4 0 --qd 0.1 0 0 0 0 0 --all
     robokin models
 """
 
@@ -47,29 +48,44 @@ def _params(items: Sequence[str]) -> dict[str, float]:
     return out
 
 
-def _q(robot: Robot, text: str | None) -> np.ndarray:
+def _q(robot: Robot, text: str | None, flag: str = "--q") -> np.ndarray:
+    """The joint values given to ``flag``; without it, the home configuration for ``--q`` and
+    zeros for the others."""
     if text is None:
-        return robot.home
+        return robot.home if flag == "--q" else np.zeros(robot.n)
     parts = [t for t in text.replace(",", " ").split() if t]
     try:
         q = np.array([expr.value(t) for t in parts], dtype=float)
     except expr.ExprError as e:
-        raise Error(f"--q: {e}") from None
+        raise Error(f"{flag}: {e}") from None
     if len(q) != robot.n:
         raise Error(
-            f"--q needs {robot.n} values for {robot.name or 'this robot'} ({robot.joint_types}), got {len(q)}"
+            f"{flag} needs {robot.n} values for {robot.name or 'this robot'} ({robot.joint_types}), got {len(q)}"
         )
     return q
 
 
+def _gravity(text: str) -> np.ndarray:
+    try:
+        g = [expr.value(t) for t in text.replace(",", " ").split() if t]
+    except expr.ExprError as e:
+        raise Error(f"--gravity: {e}") from None
+    if len(g) != 3:
+        raise Error(f"--gravity needs 3 values (an acceleration), got {len(g)}")
+    return np.array(g)
+
+
+_VECTOR_OPTIONS = ("--q", "-q", "--qd", "--qdd", "--gravity")
+
+
 def _gather_q(argv: list[str]) -> list[str]:
-    """Joins the values after ``--q`` into one argument, so that ``--q -pi/2 0`` works (argparse
-    would take ``-pi/2`` for an option)."""
+    """Joins the values after ``--q`` (and ``--qd``, ``--qdd``, ``--gravity``) into one
+    argument, so that ``--q -pi/2 0`` works (argparse would take ``-pi/2`` for an option)."""
     out: list[str] = []
     i = 0
     while i < len(argv):
         tok = argv[i]
-        if tok in ("--q", "-q"):
+        if tok in _VECTOR_OPTIONS:
             vals = []
             i += 1
             while i < len(argv) and not (
@@ -77,7 +93,7 @@ def _gather_q(argv: list[str]) -> list[str]:
             ):
                 vals.append(argv[i])
                 i += 1
-            out.append("--q=" + " ".join(vals))
+            out.append(("--q" if tok == "-q" else tok) + "=" + " ".join(vals))
             continue
         out.append(tok)
         i += 1
@@ -127,6 +143,38 @@ def cmd_report(robot: Robot, q: np.ndarray) -> dict:
     return {"text": text, "json": data}
 
 
+def cmd_dynamics(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    show: Sequence[str] = (),
+) -> dict:
+    """τ of the motion (q, q̇, q̈), and any of D, C, g named in ``show``."""
+    tau = robot.inverse_dynamics(q, qd, qdd, gravity=gravity)
+    vec = ", ".join
+    text = [
+        _header(robot, q),
+        f"qd = [{vec(fmt_number(x) for x in qd)}], qdd = [{vec(fmt_number(x) for x in qdd)}], "
+        f"gravity = [{vec(fmt_number(x) for x in gravity)}]",
+        f"tau = D qdd + C qd + g + friction =\n{format_matrix(tau)}",
+    ]
+    data: dict = {"qd": qd.tolist(), "qdd": qdd.tolist(), "gravity": gravity.tolist()}
+    data["tau"] = tau.tolist()
+    parts = {
+        "mass_matrix": ("D (mass matrix)", lambda: robot.mass_matrix(q)),
+        "coriolis": ("C (Coriolis matrix, Christoffel form)", lambda: robot.coriolis_matrix(q, qd)),
+        "gravity_torque": ("g (gravity torque)", lambda: robot.gravity_torque(q, gravity)),
+    }
+    for key in show:
+        title, value = parts[key]
+        m = value()
+        text.append(f"{title} =\n{format_matrix(m)}")
+        data[key] = m.tolist()
+    return {"text": "\n".join(text), "json": data}
+
+
 def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
@@ -146,7 +194,8 @@ def cmd_models(args: argparse.Namespace) -> int:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="robokin",
-        description="Kinematics of robot manipulators: forward kinematics, Jacobians, singularities.",
+        description="Kinematics and dynamics of robot manipulators: forward kinematics, "
+        "Jacobians, singularities, inverse dynamics.",
         epilog="MODEL is a built-in model name (see 'robokin models') or a .dh/.toml file. "
         "--q takes one value per joint; expressions such as pi/4 or 90° are allowed.",
     )
@@ -188,6 +237,20 @@ def _parser() -> argparse.ArgumentParser:
         "--task", help="task directions, e.g. 'vx vy ωz', 'position' (default: automatic)"
     )
     sing.add_argument("--tol", type=float, help="singular values at or below this are zero")
+    dyn = sub.add_parser(
+        "dynamics", help="joint torques of a motion (inverse dynamics), and D, C, g"
+    )
+    common(dyn)
+    dyn.add_argument("--qd", help="joint velocities (default: zeros)")
+    dyn.add_argument("--qdd", help="joint accelerations (default: zeros)")
+    dyn.add_argument("--gravity", default="0 0 -9.81", help="gravity vector (default: 0 0 -9.81)")
+    for flag, what in (
+        ("--mass-matrix", "the mass matrix D(q)"),
+        ("--coriolis", "the Coriolis matrix C(q, qd)"),
+        ("--gravity-torque", "the gravity torque g(q)"),
+    ):
+        dyn.add_argument(flag, action="store_true", help=f"also print {what}")
+    dyn.add_argument("--all", action="store_true", help="print D, C and g too")
     mod = sub.add_parser("models", help="list the built-in models")
     mod.add_argument("--json", action="store_true")
     return p
@@ -198,6 +261,14 @@ _COMMANDS = {
     "jacobian": lambda robot, q, args: cmd_jacobian(robot, q, args.frame),
     "singularity": lambda robot, q, args: cmd_singularity(robot, q, args.task, args.tol),
     "report": lambda robot, q, args: cmd_report(robot, q),
+    "dynamics": lambda robot, q, args: cmd_dynamics(
+        robot,
+        q,
+        _q(robot, args.qd, "--qd"),
+        _q(robot, args.qdd, "--qdd"),
+        _gravity(args.gravity),
+        [k for k in ("mass_matrix", "coriolis", "gravity_torque") if args.all or getattr(args, k)],
+    ),
 }
 
 
