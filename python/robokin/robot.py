@@ -400,11 +400,15 @@ class Robot:
         ``D`` includes each joint's reflected rotor inertia ``G² Jm``; ``wrench`` is the
         wrench ``F = [f; m]`` the tool exerts on the environment at the tool origin in base
         coordinates, so that its part of τ is :meth:`joint_torques` ``(q, F)``."""
-        if wrench is None:
+        # Arrays of one shape (the common case, checked cheaply) need no broadcasting.
+        if not (
+            type(q) is type(qd) is type(qdd) is np.ndarray and q.shape == qd.shape == qdd.shape
+        ):
             q, qd, qdd = _broadcast_all(q, qd=qd, qdd=qdd)
-        else:
+        if wrench is not None:
             q, qd, qdd, wrench = _broadcast_all(q, qd=qd, qdd=qdd, wrench=wrench)
-        return self._chain.inverse_dynamics(q, qd, qdd, gravity_vector(gravity), wrench)
+        g = gravity if gravity is GRAVITY else gravity_vector(gravity)
+        return self._chain.inverse_dynamics(q, qd, qdd, g, wrench)
 
     def mass_matrix(self, q: ArrayLike) -> np.ndarray:
         """The joint-space inertia matrix ``D(q)`` (composite rigid-body algorithm), symmetric
@@ -415,12 +419,15 @@ class Robot:
         """``C(q, q̇)`` from the Christoffel symbols, ``C_kj = Σ_i c_ijk q̇_i`` with
         ``c_ijk = ½(∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)``, so that ``Ḋ − 2C`` is
         skew-symmetric and ``C q̇`` is the Coriolis and centrifugal torque, shape (..., n, n)."""
-        q, qd = _broadcast(q, qd, "qd")
+        if not (type(q) is type(qd) is np.ndarray and q.shape == qd.shape):
+            q, qd = _broadcast(q, qd, "qd")
         return self._chain.coriolis_matrix(q, qd)
 
     def gravity_torque(self, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray:
         """``g(q) = ∂U/∂q``: the torques that hold the arm still, shape (..., n)."""
-        return self._chain.gravity_torque(q, gravity_vector(gravity))
+        return self._chain.gravity_torque(
+            q, gravity if gravity is GRAVITY else gravity_vector(gravity)
+        )
 
     def forward_dynamics(
         self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, gravity: ArrayLike = GRAVITY
@@ -428,8 +435,12 @@ class Robot:
         """The joint accelerations ``q̈ = D⁻¹ (τ − C q̇ − g − B q̇ − Tc sign(q̇))`` (Cholesky of
         D), shape (..., n). Coulomb friction acts as a torque of size Tc against the motion
         (no sticking at q̇ = 0)."""
-        q, qd, tau = _broadcast_all(q, qd=qd, tau=tau)
-        return self._chain.forward_dynamics(q, qd, tau, gravity_vector(gravity))
+        if not (
+            type(q) is type(qd) is type(tau) is np.ndarray and q.shape == qd.shape == tau.shape
+        ):
+            q, qd, tau = _broadcast_all(q, qd=qd, tau=tau)
+        g = gravity if gravity is GRAVITY else gravity_vector(gravity)
+        return self._chain.forward_dynamics(q, qd, tau, g)
 
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray | float:
         """``T = ½ q̇ᵀ D(q) q̇`` (the rotors included), shape (...)."""

@@ -1,6 +1,8 @@
 //! Bindings of the dynamics: inertial data in, torques, matrices, accelerations, energies and
 //! simulated motions out.
 
+use std::cell::RefCell;
+use std::ops::{Deref, DerefMut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use numpy::PyArrayMethods;
@@ -38,6 +40,49 @@ fn link_inertia(a: InertiaArgs) -> LinkInertia {
             viscous,
             coulomb,
         },
+    }
+}
+
+thread_local! {
+    static CACHED: RefCell<Option<Workspace>> = const { RefCell::new(None) };
+}
+
+/// A workspace borrowed from this thread's cache (or made, for another size of chain) and put
+/// back when dropped: making one costs about as much as an RNEA of a 6-joint arm.
+struct Scratch(Option<Workspace>);
+
+impl Scratch {
+    fn take(n: usize) -> Scratch {
+        let cached = CACHED.with(|c| c.borrow_mut().take());
+        Scratch(Some(
+            cached
+                .filter(|w| w.joints() == n)
+                .unwrap_or_else(|| Workspace::new(n)),
+        ))
+    }
+}
+
+impl Deref for Scratch {
+    type Target = Workspace;
+    fn deref(&self) -> &Workspace {
+        self.0
+            .as_ref()
+            .expect("a scratch holds its workspace until dropped")
+    }
+}
+
+impl DerefMut for Scratch {
+    fn deref_mut(&mut self) -> &mut Workspace {
+        self.0
+            .as_mut()
+            .expect("a scratch holds its workspace until dropped")
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        // During thread teardown the cache may be gone already; the workspace is just freed.
+        let _ = CACHED.try_with(|c| *c.borrow_mut() = self.0.take());
     }
 }
 
@@ -115,7 +160,7 @@ impl PyChain {
             py,
             &c,
             &[n],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| {
                 let s = k * n..(k + 1) * n;
                 let f = ws.map(|w| {
@@ -145,7 +190,7 @@ impl PyChain {
             py,
             &c,
             &[n, n],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| dy.mass_matrix(scratch, &q[k * n..(k + 1) * n], o),
         )
     }
@@ -166,7 +211,7 @@ impl PyChain {
             py,
             &c,
             &[n, n],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| {
                 let s = k * n..(k + 1) * n;
                 dy.coriolis_matrix(scratch, &q[s.clone()], &qds[s], o)
@@ -188,7 +233,7 @@ impl PyChain {
             py,
             &c,
             &[n],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| dy.gravity_torque(scratch, &q[k * n..(k + 1) * n], gravity, o),
         )
     }
@@ -213,7 +258,7 @@ impl PyChain {
             py,
             &c,
             &[n],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| {
                 let s = k * n..(k + 1) * n;
                 if dy
@@ -254,7 +299,7 @@ impl PyChain {
             py,
             &c,
             &[],
-            || Workspace::new(n),
+            || Scratch::take(n),
             |scratch, k, q, o| {
                 let s = k * n..(k + 1) * n;
                 o[0] = dy.kinetic_energy(scratch, &q[s.clone()], &qds[s]);
@@ -315,7 +360,7 @@ impl PyChain {
             ));
         }
         let (q0, qd0) = (c.data.to_vec(), v.data.to_vec());
-        let mut ws = Workspace::new(n);
+        let mut ws = Scratch::take(n);
         let result = if tau.is_callable() {
             let what = self.what();
             let call = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| -> PyResult<()> {

@@ -1,8 +1,17 @@
 //! The Coriolis matrix in the Christoffel form (Echeandia & Wensing, "Numerical methods to
 //! compute the Coriolis matrix and Christoffel symbols for rigid-body systems", J. Comput.
 //! Nonlinear Dynam. 16(9), 2021).
+//!
+//! Their operator `B(I, v) = ½ (v×* I − I v× + (I v)⊼)` of a link with velocity `v = (ω, v)`,
+//! inertia `I = [[I_o, [h]×], [−[h]×, m]]` and momentum `I v = (n, f)` works out, block by
+//! block (with `[a]×[b]× − [b]×[a]× = [a × b]×` and `f = m v + ω × h`), to
+//! `B = [[B_ω, 0], [−[f]×, 0]]`, `B_ω = ½ ([ω]× I_o − I_o [ω]× − [v]×[h]× − [h]×[v]× − [n]×)`:
+//! it acts on the angular part of a motion only.
 
-use super::{cross_force, cross_motion, dot6, mat6_zero, Dynamics, Mat6, Vec6, Workspace};
+use super::{
+    add6, cross_motion, dot6, join, mat3_apply, mat3_apply_t, top, Dynamics, Vec6, Workspace,
+};
+use crate::spatial::{add, cross, dot, sub, Vec3};
 
 impl Dynamics<'_> {
     /// `C(q, q̇)` with `C_kj = Σ_i c_ijk q̇_i`, row-major into `out[..n²]`:
@@ -11,60 +20,64 @@ impl Dynamics<'_> {
     pub fn coriolis_matrix(&self, ws: &mut Workspace, q: &[f64], qd: &[f64], out: &mut [f64]) {
         let n = self.n();
         self.sweep(ws, q, Some(qd));
-        // B(I, v) column by column: B u = ½ (v ×* I u − I (v × u) + u ×* I v).
-        for i in 0..n {
-            let (inertia, v) = (&ws.inertia[i], &ws.vel[i]);
-            let iv = inertia.apply(v);
-            let mut b = mat6_zero();
-            for k in 0..6 {
-                let mut u = [0.0; 6];
-                u[k] = 1.0;
-                let col = super::add6(
-                    &cross_force(v, &inertia.apply(&u)),
-                    &super::axpy6(
-                        &cross_force(&u, &iv),
-                        -1.0,
-                        &inertia.apply(&cross_motion(v, &u)),
-                    ),
-                );
-                for (row, x) in b.iter_mut().zip(col) {
-                    row[k] = 0.5 * x;
-                }
-            }
-            ws.b[i] = b;
-        }
-        // Suffix sums of I and B; Ṡ_j = v_j × S_j parks in ws.force.
+        // From the tip: composite inertia, composite B (as B_ω and f), and Ṡ_j in `force`.
+        let (mut b_w, mut f_sum) = ([[0.0; 3]; 3], [0.0; 3]);
         for i in (0..n).rev() {
-            if i + 1 < n {
-                let next = ws.inertia[i + 1];
-                ws.inertia[i].add_assign(&next);
-                let nb = ws.b[i + 1];
-                for (row, nrow) in ws.b[i].iter_mut().zip(&nb) {
-                    for (x, y) in row.iter_mut().zip(nrow) {
-                        *x += y;
-                    }
+            let (inertia, v) = (ws.links[i].inertia, ws.links[i].vel);
+            let (w, lin) = (top(&v), [v[3], v[4], v[5]]);
+            let iv = inertia.apply(&v);
+            let (mom, f) = (top(&iv), [iv[3], iv[4], iv[5]]);
+            // [ω]× I_o, column by column; with I_o symmetric, [ω]× I_o − I_o [ω]× = P + Pᵀ.
+            let io = &inertia.i;
+            let cols: [Vec3; 3] = std::array::from_fn(|k| cross(w, [io[0][k], io[1][k], io[2][k]]));
+            let h = inertia.h;
+            // [v]×[h]× + [h]×[v]× = h vᵀ + v hᵀ − 2 (v · h) 1.
+            let vh = dot(lin, h);
+            for (r, row) in b_w.iter_mut().enumerate() {
+                for (c, x) in row.iter_mut().enumerate() {
+                    let skew_n = match (r, c) {
+                        (0, 1) => -mom[2],
+                        (0, 2) => mom[1],
+                        (1, 0) => mom[2],
+                        (1, 2) => -mom[0],
+                        (2, 0) => -mom[1],
+                        (2, 1) => mom[0],
+                        _ => 0.0,
+                    };
+                    let diag = if r == c { 2.0 * vh } else { 0.0 };
+                    let hv = h[r] * lin[c] + lin[r] * h[c] - diag;
+                    *x += 0.5 * (cols[c][r] + cols[r][c] - hv - skew_n);
                 }
             }
-            ws.force[i] = cross_motion(&ws.vel[i], &ws.axis[i]);
+            f_sum = add(f_sum, f);
+            if i + 1 < n {
+                let next = ws.links[i + 1].inertia;
+                ws.links[i].inertia.add_assign(&next);
+            }
+            let l = &mut ws.links[i];
+            l.b_w = b_w;
+            l.b_f = f_sum;
+            l.force = cross_motion(&l.vel, &l.axis);
         }
         for m in 0..n {
-            let (s, sd, ic, bc) = (&ws.axis[m], &ws.force[m], &ws.inertia[m], &ws.b[m]);
-            // Row m left of and on the diagonal: S_mᵀ I^c_m Ṡ_j + (B^c_mᵀ S_m)ᵀ S_j.
+            let l = &ws.links[m];
+            let (s, sd, ic) = (&l.axis, &l.force, &l.inertia);
+            let (sw, sv) = (top(s), [s[3], s[4], s[5]]);
+            // Row m left of and on the diagonal: S_mᵀ I^c_m Ṡ_j + (B^c_mᵀ S_m)ᵀ S_j, where
+            // B^c_mᵀ S_m = (B_ωᵀ s_ω + f × s_v, 0).
             let p = ic.apply(s);
-            let bts: Vec6 = std::array::from_fn(|k| (0..6).map(|r| bc[r][k] * s[r]).sum());
+            let bts = add(mat3_apply_t(&l.b_w, sw), cross(l.b_f, sv));
             for j in 0..=m {
-                out[m * n + j] = dot6(&p, &ws.force[j]) + dot6(&bts, &ws.axis[j]);
+                let lj = &ws.links[j];
+                out[m * n + j] = dot6(&p, &lj.force) + dot(bts, top(&lj.axis));
             }
-            // Column m above the diagonal: S_iᵀ (I^c_m Ṡ_m + B^c_m S_m).
-            let r = super::add6(&ic.apply(sd), &mat6_apply(bc, s));
+            // Column m above the diagonal: S_iᵀ (I^c_m Ṡ_m + B^c_m S_m), where
+            // B^c_m S_m = (B_ω s_ω, −f × s_ω).
+            let bs = join(mat3_apply(&l.b_w, sw), sub([0.0; 3], cross(l.b_f, sw)));
+            let r: Vec6 = add6(&ic.apply(sd), &bs);
             for i in 0..m {
-                out[i * n + m] = dot6(&ws.axis[i], &r);
+                out[i * n + m] = dot6(&ws.links[i].axis, &r);
             }
         }
     }
-}
-
-#[inline(always)]
-fn mat6_apply(a: &Mat6, x: &Vec6) -> Vec6 {
-    std::array::from_fn(|r| dot6(&a[r], x))
 }

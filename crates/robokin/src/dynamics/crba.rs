@@ -17,11 +17,11 @@ impl Dynamics<'_> {
         let n = self.n();
         let mut c = Inertia::default();
         for i in (0..n).rev() {
-            c.add_assign(&ws.inertia[i]);
-            ws.inertia[i] = c;
-            let f = c.apply(&ws.axis[i]);
+            c.add_assign(&ws.links[i].inertia);
+            ws.links[i].inertia = c;
+            let f = c.apply(&ws.links[i].axis);
             for j in 0..=i {
-                let d = dot6(&ws.axis[j], &f);
+                let d = dot6(&ws.links[j].axis, &f);
                 out[i * n + j] = d;
                 out[j * n + i] = d;
             }
@@ -46,9 +46,8 @@ impl Dynamics<'_> {
             *o = t - b;
         }
         ws.vecn = bias;
-        // The sweep of the RNEA left the axes and link inertias that the CRBA needs.
         let mut d = std::mem::take(&mut ws.mat);
-        self.composite_into(ws, &mut d);
+        self.mass_matrix(ws, q, &mut d);
         let solved = cholesky_solve(&mut d, n, &mut out[..n]);
         ws.mat = d;
         solved

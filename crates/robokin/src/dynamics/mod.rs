@@ -35,7 +35,6 @@ use crate::spatial::{add, cross, dot, scale, Vec3};
 
 /// A spatial motion `(ω, v)` or force `(n, f)`.
 pub type Vec6 = [f64; 6];
-type Mat6 = [[f64; 6]; 6];
 
 #[inline(always)]
 fn top(x: &Vec6) -> Vec3 {
@@ -67,21 +66,23 @@ fn dot6(a: &Vec6, b: &Vec6) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
 }
 
+/// `A x` for a 3 × 3 matrix.
+#[inline(always)]
+fn mat3_apply(a: &crate::model::Mat3, x: Vec3) -> Vec3 {
+    [dot(a[0], x), dot(a[1], x), dot(a[2], x)]
+}
+
+/// `Aᵀ x` for a 3 × 3 matrix.
+#[inline(always)]
+fn mat3_apply_t(a: &crate::model::Mat3, x: Vec3) -> Vec3 {
+    std::array::from_fn(|k| a[0][k] * x[0] + a[1][k] * x[1] + a[2][k] * x[2])
+}
+
 /// Motion cross motion: `(ω, v) × (ω', v') = (ω × ω', ω × v' + v × ω')`.
 #[inline(always)]
 fn cross_motion(m: &Vec6, x: &Vec6) -> Vec6 {
     let (w, v) = (top(m), bottom(m));
     join(cross(w, top(x)), add(cross(w, bottom(x)), cross(v, top(x))))
-}
-
-/// Motion cross force: `(ω, v) ×* (n, f) = (ω × n + v × f, ω × f)`.
-#[inline(always)]
-fn cross_force(m: &Vec6, f: &Vec6) -> Vec6 {
-    let (w, v) = (top(m), bottom(m));
-    join(
-        add(cross(w, top(f)), cross(v, bottom(f))),
-        cross(w, bottom(f)),
-    )
 }
 
 /// A spatial inertia about the base origin: mass `m`, first moment `h = m c`, rotational
@@ -95,27 +96,29 @@ struct Inertia {
 }
 
 impl Inertia {
-    /// Body `b`, whose moving frame is `(r, p)` in the base.
+    /// Body `b`, whose moving frame is `(r, p)` in the base: `i = R I_c Rᵀ − m [c]×²` with
+    /// `c` the centre of mass in the base.
     #[inline(always)]
     fn of(b: &Body, t: &crate::spatial::Transform) -> Inertia {
         let c = add(t.rotate(b.com), t.p);
-        let r = &t.r;
-        let ic = &b.inertia;
-        let cc = dot(c, c);
-        let i = std::array::from_fn(|x| {
-            std::array::from_fn(|y| {
-                let mut s = 0.0;
-                for (u, row) in ic.iter().enumerate() {
-                    let ru = r[x][u];
-                    s += ru * (row[0] * r[y][0] + row[1] * r[y][1] + row[2] * r[y][2]);
-                }
-                s + b.mass * (if x == y { cc } else { 0.0 } - c[x] * c[y])
-            })
+        let (r, ic, m) = (&t.r, &b.inertia, b.mass);
+        // R I_c, then its product with Rᵀ, which is symmetric: six entries.
+        let ri: [[f64; 3]; 3] = std::array::from_fn(|x| {
+            std::array::from_fn(|y| r[x][0] * ic[0][y] + r[x][1] * ic[1][y] + r[x][2] * ic[2][y])
         });
+        let e = |x: usize, y: usize| {
+            ri[x][0] * r[y][0] + ri[x][1] * r[y][1] + ri[x][2] * r[y][2] - m * c[x] * c[y]
+        };
+        let cc = m * dot(c, c);
+        let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
         Inertia {
-            m: b.mass,
-            h: scale(c, b.mass),
-            i,
+            m,
+            h: scale(c, m),
+            i: [
+                [e(0, 0) + cc, xy, xz],
+                [xy, e(1, 1) + cc, yz],
+                [xz, yz, e(2, 2) + cc],
+            ],
         }
     }
 
@@ -146,29 +149,40 @@ impl Inertia {
     }
 }
 
-/// Preallocated scratch for the dynamics of chains of up to `n` joints.
+/// Preallocated scratch for the dynamics of chains of up to `n` joints (three allocations:
+/// creating one costs about as much as an RNEA).
 #[derive(Clone, Debug)]
 pub struct Workspace {
-    axis: Vec<Vec6>,
-    vel: Vec<Vec6>,
-    force: Vec<Vec6>,
-    inertia: Vec<Inertia>,
-    b: Vec<Mat6>,
+    links: Vec<LinkScratch>,
     mat: Vec<f64>,
     vecn: Vec<f64>,
+}
+
+/// Per link: joint axis, velocity, a force (or `Ṡ`), an inertia (the link's or a composite)
+/// and the composite Coriolis operator `B` (its blocks `B_ω` and `f`, see
+/// [`Dynamics::coriolis_matrix`]), all in base coordinates.
+#[derive(Clone, Copy, Debug, Default)]
+struct LinkScratch {
+    axis: Vec6,
+    vel: Vec6,
+    force: Vec6,
+    inertia: Inertia,
+    b_w: crate::model::Mat3,
+    b_f: Vec3,
 }
 
 impl Workspace {
     pub fn new(n: usize) -> Workspace {
         Workspace {
-            axis: vec![[0.0; 6]; n],
-            vel: vec![[0.0; 6]; n],
-            force: vec![[0.0; 6]; n],
-            inertia: vec![Inertia::default(); n],
-            b: vec![[[0.0; 6]; 6]; n],
+            links: vec![LinkScratch::default(); n],
             mat: vec![0.0; n * n],
             vecn: vec![0.0; n],
         }
+    }
+
+    /// The number of joints this workspace is for.
+    pub fn joints(&self) -> usize {
+        self.links.len()
     }
 }
 
@@ -210,7 +224,7 @@ impl<'a> Dynamics<'a> {
     ) -> crate::spatial::Transform {
         let n = self.n();
         assert!(
-            q.len() == n && ws.axis.len() >= n,
+            q.len() == n && ws.joints() == n,
             "q and the workspace must fit the chain"
         );
         let mut t = *self.chain.base();
@@ -222,11 +236,11 @@ impl<'a> Dynamics<'a> {
                 JointKind::Revolute => join(z, cross(t.p, z)),
                 JointKind::Prismatic => join([0.0; 3], z),
             };
-            ws.axis[i] = s;
-            ws.inertia[i] = Inertia::of(&self.bodies[i], &t);
+            ws.links[i].axis = s;
+            ws.links[i].inertia = Inertia::of(&self.bodies[i], &t);
             if let Some(qd) = qd {
                 v = axpy6(&v, qd[i], &s);
-                ws.vel[i] = v;
+                ws.links[i].vel = v;
             }
         }
         t
@@ -251,8 +265,8 @@ impl<'a> Dynamics<'a> {
         self.sweep(ws, q, Some(qd));
         let mut e = 0.0;
         for (i, &qdi) in qd.iter().enumerate() {
-            let v = &ws.vel[i];
-            e += dot6(v, &ws.inertia[i].apply(v)) + self.bodies[i].armature * qdi * qdi;
+            let v = &ws.links[i].vel;
+            e += dot6(v, &ws.links[i].inertia.apply(v)) + self.bodies[i].armature * qdi * qdi;
         }
         0.5 * e
     }
@@ -269,9 +283,4 @@ impl<'a> Dynamics<'a> {
         }
         e
     }
-}
-
-#[inline(always)]
-fn mat6_zero() -> Mat6 {
-    [[0.0; 6]; 6]
 }
