@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -220,7 +221,8 @@ def batch_groups(robot: rk.Robot, p: PinModel, Q, QD, QDD) -> tuple[list[Group],
             {"run": pin_loop, "f": k.pin_f, "shape": shape, "p": p, **env},
             note="Python loop",
         )
-        mine = Case("robokin", k.call.replace("q", "Q"), k.stmt, env, note="parallel, GIL released")
+        label = re.sub(r"\b(q|qd|qdd|tau)\b", lambda m: m.group().upper(), k.call)
+        mine = Case("robokin", label, k.stmt, env, note="parallel, GIL released")
         group = Group(
             f"{k.key}, batch of {count:,} (arrays of shape ({count:,}, 6))", [mine, loop], count
         )
