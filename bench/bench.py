@@ -630,12 +630,18 @@ def report(
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def command_line(doc: str, argv: list[str] | None) -> tuple[argparse.Namespace, Settings]:
+    """The options every benchmark script takes (``--quick``, ``--json FILE``) and the
+    settings they pick; ``doc`` is the script's docstring."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short run: fewer, shorter repeats")
     parser.add_argument("--json", metavar="FILE", type=Path, help="also write the numbers here")
     args = parser.parse_args(argv)
-    settings = QUICK if args.quick else FULL
+    return args, QUICK if args.quick else FULL
+
+
+def main(argv: list[str] | None = None) -> int:
+    args, settings = command_line(__doc__, argv)
 
     env = environment()
     print_environment(env, settings)
@@ -662,10 +668,17 @@ def main(argv: list[str] | None = None) -> int:
     call, call_goals = call_groups(s, Q_CALL.copy())
     batch, batch_goals = batch_groups(s, Q, settings.rtb_subset)
     groups, goals = call + batch, call_goals + batch_goals
+    run(groups, goals, settings)
+    if args.json:
+        write_json(args.json, report(settings, env, checks, groups, goals))
+    return 0
+
+
+def run(groups: list[Group], goals: list[Goal], settings: Settings) -> None:
+    """Times and prints every group, then the goals with their ratios."""
     for group in groups:
         measure(group, settings)
         print_group(group)
-
     print("\ngoals")
     for goal in goals:
         detail = "; ".join(
@@ -674,11 +687,10 @@ def main(argv: list[str] | None = None) -> int:
         )
         print(f"  {'PASS' if goal.passed() else 'MISS'}  {goal.text}  ({detail})")
 
-    if args.json:
-        data = report(settings, env, checks, groups, goals)
-        args.json.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-        print(f"\nwrote {args.json}")
-    return 0
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    print(f"\nwrote {path}")
 
 
 if __name__ == "__main__":

@@ -16,32 +16,28 @@ builder are bench/bench.py's; see bench/README.md.
 
 from __future__ import annotations
 
-import argparse
-import json
 import re
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 from bench import (
     BATCH,
-    FULL,
     Q_CALL,
-    QUICK,
     Case,
     Goal,
     Group,
     PinModel,
+    command_line,
     environment,
     max_diff,
-    measure,
     pinocchio_from_dh,
     print_environment,
-    print_group,
     report,
+    run,
+    write_json,
 )
 
 import robokin as rk
@@ -234,11 +230,7 @@ def batch_groups(robot: rk.Robot, p: PinModel, Q, QD, QDD) -> tuple[list[Group],
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true", help="short run: fewer, shorter repeats")
-    parser.add_argument("--json", metavar="FILE", type=Path, help="also write the numbers here")
-    args = parser.parse_args(argv)
-    settings = QUICK if args.quick else FULL
+    args, settings = command_line(__doc__, argv)
 
     env = environment()
     print_environment(env, settings)
@@ -263,22 +255,11 @@ def main(argv: list[str] | None = None) -> int:
     call, call_goals = call_groups(robot, p)
     batch, batch_goals = batch_groups(robot, p, Q, QD, QDD)
     groups, goals = call + batch, call_goals + batch_goals
-    for group in groups:
-        measure(group, settings)
-        print_group(group)
-
-    print("\ngoals")
-    for goal in goals:
-        ((median, best),) = goal.ratios()
-        print(
-            f"  {'PASS' if goal.passed() else 'MISS'}  {goal.text}  "
-            f"({best:.2f}x min, {median:.2f}x median)"
-        )
-
+    run(groups, goals, settings)
     if args.json:
-        data = report(settings, env, {"pinocchio_dh_vs_robokin": err}, groups, goals)
-        args.json.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-        print(f"\nwrote {args.json}")
+        write_json(
+            args.json, report(settings, env, {"pinocchio_dh_vs_robokin": err}, groups, goals)
+        )
     return 0
 
 

@@ -86,7 +86,42 @@ impl Drop for Scratch {
     }
 }
 
+/// A kernel of one configuration: `f(dynamics, workspace, q, qd, out)` (`qd` empty for the
+/// functions of `q` alone).
+type Kernel<'a> = dyn Fn(&Dynamics<'_>, &mut Workspace, &[f64], &[f64], &mut [f64]) + Sync + 'a;
+
 impl PyChain {
+    /// A new array of shape `(..., *tail)` filled by `f` for every configuration of `q` (and
+    /// of its paired `qd`, if given).
+    fn per_config<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+        tail: &[usize],
+        f: &Kernel<'_>,
+    ) -> PyResult<Arr<'py>> {
+        let dy = self.dynamics(py)?;
+        let c = self.q(q)?;
+        let n = self.chain.n();
+        let qd = match qd {
+            Some(qd) => Some(self.paired(&c, qd, "qd", n, &self.what())?),
+            None => None,
+        };
+        let qds = qd.as_ref().map(|d| &*d.data);
+        batch(
+            py,
+            &c,
+            tail,
+            || Scratch::take(n),
+            |scratch, k, q, o| {
+                let s = k * n..(k + 1) * n;
+                let qd = qds.map_or(&[][..], |d| &d[s.clone()]);
+                f(&dy, scratch, &q[s], qd, o)
+            },
+        )
+    }
+
     fn dynamics(&self, py: Python<'_>) -> PyResult<Dynamics<'_>> {
         Dynamics::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))
     }
@@ -183,16 +218,10 @@ impl PyChain {
 
     /// The mass matrix D(q), shape (..., n, n).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let dy = self.dynamics(py)?;
-        let c = self.q(q)?;
         let n = self.chain.n();
-        batch(
-            py,
-            &c,
-            &[n, n],
-            || Scratch::take(n),
-            |scratch, k, q, o| dy.mass_matrix(scratch, &q[k * n..(k + 1) * n], o),
-        )
+        self.per_config(py, q, None, &[n, n], &|dy, ws, q, _, o| {
+            dy.mass_matrix(ws, q, o)
+        })
     }
 
     /// The Coriolis matrix C(q, q̇) (Christoffel form), shape (..., n, n).
@@ -202,21 +231,10 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let dy = self.dynamics(py)?;
-        let c = self.q(q)?;
         let n = self.chain.n();
-        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
-        let qds = &*qd.data;
-        batch(
-            py,
-            &c,
-            &[n, n],
-            || Scratch::take(n),
-            |scratch, k, q, o| {
-                let s = k * n..(k + 1) * n;
-                dy.coriolis_matrix(scratch, &q[s.clone()], &qds[s], o)
-            },
-        )
+        self.per_config(py, q, Some(qd), &[n, n], &|dy, ws, q, qd, o| {
+            dy.coriolis_matrix(ws, q, qd, o)
+        })
     }
 
     /// g(q), shape (..., n).
@@ -226,16 +244,10 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         gravity: [f64; 3],
     ) -> PyResult<Arr<'py>> {
-        let dy = self.dynamics(py)?;
-        let c = self.q(q)?;
         let n = self.chain.n();
-        batch(
-            py,
-            &c,
-            &[n],
-            || Scratch::take(n),
-            |scratch, k, q, o| dy.gravity_torque(scratch, &q[k * n..(k + 1) * n], gravity, o),
-        )
+        self.per_config(py, q, None, &[n], &|dy, ws, q, _, o| {
+            dy.gravity_torque(ws, q, gravity, o)
+        })
     }
 
     /// q̈ = D⁻¹ (τ − C q̇ − g − τ_f), shape (..., n).
@@ -290,21 +302,9 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let dy = self.dynamics(py)?;
-        let c = self.q(q)?;
-        let n = self.chain.n();
-        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
-        let qds = &*qd.data;
-        batch(
-            py,
-            &c,
-            &[],
-            || Scratch::take(n),
-            |scratch, k, q, o| {
-                let s = k * n..(k + 1) * n;
-                o[0] = dy.kinetic_energy(scratch, &q[s.clone()], &qds[s]);
-            },
-        )
+        self.per_config(py, q, Some(qd), &[], &|dy, ws, q, qd, o| {
+            o[0] = dy.kinetic_energy(ws, q, qd)
+        })
     }
 
     /// −Σ m_i gᵀ c_i, shape (...).
@@ -314,16 +314,9 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         gravity: [f64; 3],
     ) -> PyResult<Arr<'py>> {
-        let dy = self.dynamics(py)?;
-        let c = self.q(q)?;
-        let n = self.chain.n();
-        batch(
-            py,
-            &c,
-            &[],
-            || (),
-            |_, k, q, o| o[0] = dy.potential_energy(&q[k * n..(k + 1) * n], gravity),
-        )
+        self.per_config(py, q, None, &[], &|dy, _, q, _, o| {
+            o[0] = dy.potential_energy(q, gravity)
+        })
     }
 
     /// RK4 from (q0, qd0) over t_span in steps of dt under `tau`: an array (n,) held constant

@@ -35,23 +35,27 @@ const P: JointKind = JointKind::Prismatic;
 /// Link lengths 1 and 0.8, masses 2 and 1.5 with centres of mass 0.4 and 0.3 from the joints,
 /// moments 0.1 and 0.05 about z.
 fn planar_2r() -> Chain {
-    let rows = [row(R, 0.0, 0.0, 1.0, 0.0), row(R, 0.0, 0.0, 0.8, 0.0)];
-    let chain = chain_from_dh(
-        &rows,
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap();
     let l = |m: f64, back: f64, iz: f64| LinkInertia {
         mass: Some(m),
         com: Some([-back, 0.0, 0.0]),
         inertia: Some([[0.0, 0.0, 0.0], [0.0, iz, 0.0], [0.0, 0.0, iz]]),
         drive: Drive::default(),
     };
-    chain
+    planar(1.0, 0.8)
         .with_inertias(vec![l(2.0, 0.6, 0.1), l(1.5, 0.5, 0.05)])
         .unwrap()
+}
+
+/// A planar 2R chain without inertial data.
+fn planar(l1: f64, l2: f64) -> Chain {
+    let rows = [row(R, 0.0, 0.0, l1, 0.0), row(R, 0.0, 0.0, l2, 0.0)];
+    chain_from_dh(
+        &rows,
+        Convention::Standard,
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    )
+    .unwrap()
 }
 
 /// Six joints, both kinds, both with rotor inertia, off-diagonal inertia, a tilted base.
@@ -216,14 +220,7 @@ fn rk4_conserves_energy_and_reports_bad_spans() {
 
 #[test]
 fn missing_data_names_the_link() {
-    let rows = [row(R, 0.0, 0.0, 1.0, 0.0), row(R, 0.0, 0.0, 1.0, 0.0)];
-    let chain = chain_from_dh(
-        &rows,
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap();
+    let chain = planar(1.0, 1.0);
     let err = Dynamics::new(&chain).unwrap_err();
     assert!(
         err.0.contains("link 1") && err.0.contains("no mass"),

@@ -41,13 +41,13 @@ impl Dynamics<'_> {
     ) -> Result<(), SingularMassMatrix> {
         let n = self.n();
         let mut bias = std::mem::take(&mut ws.vecn);
-        self.rnea(ws, q, Some(qd), None, gravity, None, &mut bias);
+        self.rnea(ws, q, Some(qd), None, gravity, None, true, &mut bias);
         for ((o, t), b) in out[..n].iter_mut().zip(tau).zip(&bias) {
             *o = t - b;
         }
         ws.vecn = bias;
         let mut d = std::mem::take(&mut ws.mat);
-        self.mass_matrix(ws, q, &mut d);
+        self.composite_into(ws, &mut d);
         let solved = cholesky_solve(&mut d, n, &mut out[..n]);
         ws.mat = d;
         solved

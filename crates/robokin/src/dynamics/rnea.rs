@@ -1,7 +1,8 @@
 //! The recursive Newton–Euler algorithm in base coordinates.
 
 use super::{
-    add6, axpy6, bottom, cross_motion, dot6, join, mat3_apply, top, Dynamics, Vec6, Workspace,
+    add6, axpy6, bottom, cross_motion, dot6, join, mat3_apply, top, Dynamics, Inertia, Vec6,
+    Workspace,
 };
 use crate::model::JointKind;
 use crate::spatial::{add, cross, scale, Vec3};
@@ -21,7 +22,7 @@ impl Dynamics<'_> {
         wrench: Option<&[f64; 6]>,
         out: &mut [f64],
     ) {
-        self.rnea(ws, q, Some(qd), Some(qdd), gravity, wrench, out);
+        self.rnea(ws, q, Some(qd), Some(qdd), gravity, wrench, false, out);
     }
 
     /// `g(q)`: the torques that hold the arm still under `gravity`, into `out[..n]`. Only the
@@ -54,7 +55,8 @@ impl Dynamics<'_> {
     /// as much as forming its spatial inertia in base coordinates:
     /// `F = m a_c`, `a_c = a_o + ω̇ × c + ω × (v_o + ω × c)`, `n = R (I ω̇' + ω' × I ω') + c × F`
     /// (`ω' = Rᵀ ω` in the link's frame, where its inertia `I` is constant). The backward pass
-    /// sums the forces from the tip.
+    /// sums the forces from the tip. With `keep_inertias` the links' spatial inertias stay in
+    /// the workspace for [`Dynamics::composite_into`], as after a sweep.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn rnea(
         &self,
@@ -64,6 +66,7 @@ impl Dynamics<'_> {
         qdd: Option<&[f64]>,
         gravity: Vec3,
         wrench: Option<&[f64; 6]>,
+        keep_inertias: bool,
         out: &mut [f64],
     ) {
         let n = self.n();
@@ -99,6 +102,9 @@ impl Dynamics<'_> {
             let l = &mut ws.links[i];
             l.axis = s;
             l.force = join(add(nc, cross(c, f)), f);
+            if keep_inertias {
+                l.inertia = Inertia::of(b, &t);
+            }
         }
         let tool = t;
         let mut f: Vec6 = match wrench {
