@@ -15,6 +15,7 @@ import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reference import rot_x, rot_z, trans
 
 import robokin as rk
 from robokin.errors import InputError, ModelError
@@ -450,3 +451,37 @@ def test_toml_drive_keys(tmp_path):
     assert (link.motor_inertia, link.gear_ratio, link.viscous, link.coulomb) == (1e-4, 50, 0.2, 0.1)
     close(robot.mass_matrix([0.0]), [[2 * 0.25**2 + 50**2 * 1e-4]])
     close(robot.inverse_dynamics([0.0], [2.0], [0.0], gravity=(0, 0, 0)), [0.2 * 2 + 0.1])
+
+
+def test_hand_built_joints_carry_inertial_data_in_the_child_frame():
+    """A standard-DH arm rebuilt from URDF-style joints turning about their y axes has the
+    same dynamics, its inertial data moved from the DH frames into the joints' child frames."""
+    rng = np.random.default_rng(23)
+    links = [
+        rk.Revolute(
+            *rng.uniform(-1, 1, 3),
+            offset=float(rng.uniform(-1, 1)),
+            mass=2.0,
+            com=rng.uniform(-0.3, 0.3, 3),
+            inertia=random_inertia(rng, 2.0),
+        )
+        for _ in range(4)
+    ]
+    robot = rk.Robot.from_dh(links, base=random_transform(rng), tool=random_transform(rng))
+    y_to_z = rot_x(math.pi / 2)  # the child frame's y axis is the DH z axis
+    joints, after = [], np.eye(4)
+    for link in links:
+        origin = after @ rot_z(link.offset) @ trans(z=link.d) @ y_to_z
+        # From DH frame i to the child frame: Rx(π/2)⁻¹ Tx(a) Rx(α).
+        after = np.linalg.inv(y_to_z) @ trans(x=link.a) @ rot_x(link.alpha)
+        r = after[:3, :3]
+        com = (after @ np.r_[link.com, 1.0])[:3]
+        joints.append(
+            rk.Joint("R", origin, (0, 1, 0), mass=2.0, com=com, inertia=r @ link.inertia @ r.T)
+        )
+    built = rk.Robot.from_joints(joints, base=robot.base, tool=after @ robot.tool)
+    q, qd, qdd = state(robot, rng)
+    close(built.fk(q), robot.fk(q))
+    close(built.inverse_dynamics(q, qd, qdd), robot.inverse_dynamics(q, qd, qdd))
+    close(built.coriolis_matrix(q, qd), robot.coriolis_matrix(q, qd))
+    close(built.mass_matrix(q), robot.mass_matrix(q))

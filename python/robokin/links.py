@@ -41,7 +41,7 @@ def _qlim(value: object) -> tuple[float, float] | None:
 
 def _inertia(value: object) -> np.ndarray | None:
     """A 3×3 inertia tensor, from a 3×3 array or the six-vector ``[Ixx, Iyy, Izz, Ixy, Ixz,
-    Iyz]`` (whether it is a physical one, the core checks: see :func:`_validate`)."""
+    Iyz]`` (whether it is a physical one, the core checks: see :meth:`_Inertial._check_inertial`)."""
     if value is None:
         return None
     try:
@@ -58,45 +58,17 @@ def _inertia(value: object) -> np.ndarray | None:
     return a
 
 
-def _validate(link: _JointLink, constants: tuple[str, ...]) -> None:
-    """Checks and normalises a joint link's fields in place (the dataclasses are frozen)."""
-    for attr in constants:
-        object.__setattr__(link, attr, _finite(attr, getattr(link, attr)))
-    object.__setattr__(link, "qlim", _qlim(link.qlim))
-    if link.name is not None and not isinstance(link.name, str):
-        raise ModelError(f"name must be a string, got {link.name!r}")
-    if link.mass is not None:
-        object.__setattr__(link, "mass", _finite("mass", link.mass))
-    if link.com is not None:
-        try:
-            c = np.asarray(link.com, dtype=float)
-        except (TypeError, ValueError):
-            c = np.zeros(0)
-        if c.shape != (3,) or not np.all(np.isfinite(c)):
-            raise ModelError(f"com must be 3 finite numbers, got {link.com!r}")
-        object.__setattr__(link, "com", c)
-    object.__setattr__(link, "inertia", _inertia(link.inertia))
-    for attr in _DRIVE:
-        object.__setattr__(link, attr, _finite(attr, getattr(link, attr)))
-    # Mass >= 0 (0 only for a massless link), inertia symmetric, positive semidefinite and
-    # within the triangle inequality, drive values >= 0 and a non-zero gear ratio.
-    _core.Chain.check_inertia(link.dynamics())
-
-
 _DRIVE = ("motor_inertia", "gear_ratio", "viscous", "coulomb")
 
 
 @dataclass(frozen=True, kw_only=True)
-class _JointLink:
-    """What every joint link carries besides its DH constants (keyword-only): limits, a name,
-    the link's inertial data (mass [kg], centre of mass ``com`` [m] in the link frame, inertia
-    [kg m²] about the centre of mass in the link frame; no inertia is a point mass) and the
-    joint's drive: rotor inertia ``motor_inertia`` Jm behind a gear of ratio ``gear_ratio`` G
-    (the joint feels G² Jm), joint-side ``viscous`` B and ``coulomb`` Tc friction,
-    ``τ_f = B q̇ + Tc sign(q̇)``."""
+class _Inertial:
+    """A link's inertial data (keyword-only): mass [kg], centre of mass ``com`` [m] in the link
+    frame, ``inertia`` [kg m²] about the centre of mass in the link frame (none is a point
+    mass), and its joint's drive: rotor inertia ``motor_inertia`` Jm behind a gear of ratio
+    ``gear_ratio`` G (the joint feels G² Jm), joint-side ``viscous`` B and ``coulomb`` Tc
+    friction, ``τ_f = B q̇ + Tc sign(q̇)``."""
 
-    qlim: tuple[float, float] | None = None
-    name: str | None = None
     mass: float | None = None
     com: np.ndarray | None = field(default=None, compare=False)
     inertia: np.ndarray | None = field(default=None, compare=False)
@@ -105,10 +77,24 @@ class _JointLink:
     viscous: float = 0.0
     coulomb: float = 0.0
 
-    _constants: ClassVar[tuple[str, ...]] = ()
-
-    def __post_init__(self) -> None:
-        _validate(self, self._constants)
+    def _check_inertial(self) -> None:
+        """Checks and normalises the inertial fields in place (the dataclasses are frozen)."""
+        if self.mass is not None:
+            object.__setattr__(self, "mass", _finite("mass", self.mass))
+        if self.com is not None:
+            try:
+                c = np.asarray(self.com, dtype=float)
+            except (TypeError, ValueError):
+                c = np.zeros(0)
+            if c.shape != (3,) or not np.all(np.isfinite(c)):
+                raise ModelError(f"com must be 3 finite numbers, got {self.com!r}")
+            object.__setattr__(self, "com", c)
+        object.__setattr__(self, "inertia", _inertia(self.inertia))
+        for attr in _DRIVE:
+            object.__setattr__(self, attr, _finite(attr, getattr(self, attr)))
+        # Mass >= 0 (0 only for a massless link), inertia symmetric, positive semidefinite and
+        # within the triangle inequality, drive values >= 0 and a non-zero gear ratio.
+        _core.Chain.check_inertia(self.dynamics())
 
     def dynamics(self) -> tuple:
         """The inertial data and drive in the core's form: (mass, com, inertia, Jm, G, B, Tc)."""
@@ -123,6 +109,25 @@ class _JointLink:
             self.viscous,
             self.coulomb,
         )
+
+
+@dataclass(frozen=True, kw_only=True)
+class _JointLink(_Inertial):
+    """What every joint link carries besides its DH constants (keyword-only): limits, a name,
+    and the inertial data of :class:`_Inertial`."""
+
+    qlim: tuple[float, float] | None = None
+    name: str | None = None
+
+    _constants: ClassVar[tuple[str, ...]] = ()
+
+    def __post_init__(self) -> None:
+        for attr in self._constants:
+            object.__setattr__(self, attr, _finite(attr, getattr(self, attr)))
+        object.__setattr__(self, "qlim", _qlim(self.qlim))
+        if self.name is not None and not isinstance(self.name, str):
+            raise ModelError(f"name must be a string, got {self.name!r}")
+        self._check_inertial()
 
 
 @dataclass(frozen=True)
@@ -183,11 +188,12 @@ Link = Revolute | Prismatic | Fixed
 
 
 @dataclass(frozen=True)
-class Joint:
+class Joint(_Inertial):
     """A joint built by hand: ``origin`` (4×4) places the joint frame in the previous link
     frame (or the base), ``axis`` is the motion axis in the joint frame, and the child link
     frame is ``origin · Rot(axis, q + offset)`` (revolute) or ``origin · Trans(axis · (q +
-    offset))`` (prismatic), as in a URDF file."""
+    offset))`` (prismatic), as in a URDF file. The child link's inertial data (keywords, see
+    :class:`_Inertial`) are in that child frame."""
 
     kind: str = "R"
     origin: np.ndarray | None = field(default=None, compare=False)
@@ -218,3 +224,4 @@ class Joint:
         object.__setattr__(self, "axis", axis)
         object.__setattr__(self, "offset", _finite("offset", self.offset))
         object.__setattr__(self, "qlim", _qlim(self.qlim))
+        self._check_inertial()

@@ -159,7 +159,9 @@ class Robot:
             specs.append(
                 (j.kind, j.origin, j.axis, j.offset, _limits(j.qlim), j.name or f"q{i + 1}")
             )
-        chain = _core.Chain.from_joints(specs, base, tool)
+        chain = _core.Chain.from_joints(specs, base, tool).with_inertias(
+            [j.dynamics() for j in joints]
+        )
         return cls(chain, joints=joints, name=name)
 
     @classmethod

@@ -1,8 +1,9 @@
-//! robokin: kinematics of robot manipulators.
+//! robokin: kinematics and dynamics of robot manipulators.
 //!
 //! Every model compiles into one [`model::Chain`]: per joint a fixed placement then a motion
 //! about or along the local z axis, and a fixed tool transform. [`kinematics`] computes poses
-//! and Jacobians on it, [`singularity`] analyses rank, [`batch`] runs many configurations in
+//! and Jacobians on it, [`singularity`] analyses rank, [`dynamics`] computes torques, mass
+//! and Coriolis matrices, accelerations and motions, [`batch`] runs many configurations in
 //! parallel.
 
 pub mod batch;

@@ -11,8 +11,9 @@
 //! - [`Dynamics::coriolis_matrix`]: the Christoffel-consistent factorisation of Echeandia &
 //!   Wensing (2021), `C = Σ_b J_bᵀ (I_b J̇_b + B_b J_b)` with
 //!   `B(I, v) = ½ (v×* I − I v× + (I v)⊼)`, `(f⊼) u = u ×* f`, so that `Ḋ − 2C` is skew.
-//! - [`Dynamics::forward_dynamics`]: `q̈ = D⁻¹ (τ − RNEA(q, q̇, 0))` by Cholesky, which for the
-//!   arms of this library (n ≤ 7 or so) costs less than the articulated-body algorithm.
+//! - [`Dynamics::forward_dynamics`]: `q̈ = D⁻¹ (τ − RNEA(q, q̇, 0))` by Cholesky of the CRBA's
+//!   `D` (one pose sweep serves both); for arms of a few joints the `n³/6` factorisation is a
+//!   small part of the work.
 //!
 //! Drives: the reflected rotor inertia `G² Jm` of each joint adds to `D`'s diagonal (as
 //! Pinocchio's `armature`); friction `τ_f = B q̇ + Tc sign(q̇)` is added by the inverse dynamics
