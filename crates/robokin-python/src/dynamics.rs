@@ -5,7 +5,6 @@ use std::cell::RefCell;
 use std::ops::{Deref, DerefMut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -357,10 +356,11 @@ impl PyChain {
         let result = if tau.is_callable() {
             let what = self.what();
             let call = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| -> PyResult<()> {
-                let (qa, _) = output(py, &[], &[n]);
-                let (va, _) = output(py, &[], &[n]);
-                unsafe { qa.as_slice_mut() }?.copy_from_slice(q);
-                unsafe { va.as_slice_mut() }?.copy_from_slice(qd);
+                // Fresh arrays at every stage: the function may keep what it is given.
+                let (qa, qs) = output(py, &[], &[n]);
+                qs.copy_from_slice(q);
+                let (va, vs) = output(py, &[], &[n]);
+                vs.copy_from_slice(qd);
                 let r = tau.call1((t, qa, va))?;
                 let got = super::configs(&r, n, "tau(t, q, qd)", &what)?;
                 if !got.leading.is_empty() {
