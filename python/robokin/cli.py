@@ -1,5 +1,5 @@
-"""The ``robokin`` command: forward kinematics, Jacobians and singularity reports of a zoo
-model or a table file, from the shell.
+"""The ``robokin`` command: forward kinematics, Jacobians, singularity reports, inverse
+kinematics and dynamics of a zoo model or a table file, from the shell.
 
     robokin report                       # the default arm (the assignment's Stanford RRPR)
     robokin fk ur5 --q 0 -pi/2 0 -pi/2 0 0
@@ -9,6 +9,7 @@ model or a table file, from the shell.
     robokin singularity --symbolic puma560      # q3 = …, q5 = 0 (wrist) …
     robokin ik ur5 --xyz 0.4 -0.2 0.5 --rpy pi 0 0
     robokin ik panda --from-q 0 -0.5 0 -2 0 1.5 0.8 --json
+    robokin dynamics puma560 --q 0 pi/4 -pi 0 pi/4 0 --qd 0.1 0 0 0 0 0 --all
     robokin models
 """
 
@@ -61,8 +62,10 @@ def _values(text: str, option: str) -> np.ndarray:
 
 
 def _q(robot: Robot, text: str | None, option: str = "--q") -> np.ndarray:
+    """The joint values given to ``option``; without it, the home configuration for ``--q``
+    and zeros for the others (``--qd``, ``--qdd``)."""
     if text is None:
-        return robot.home
+        return robot.home if option == "--q" else np.zeros(robot.n)
     q = _values(text, option)
     if len(q) != robot.n:
         raise Error(
@@ -71,8 +74,17 @@ def _q(robot: Robot, text: str | None, option: str = "--q") -> np.ndarray:
     return q
 
 
+def _gravity(text: str) -> np.ndarray:
+    g = _values(text, "--gravity")
+    if len(g) != 3:
+        raise Error(f"--gravity needs 3 values (an acceleration), got {len(g)}")
+    return g
+
+
 # Options followed by several numbers, which may be negative (-pi/2).
-_VALUE_OPTIONS = ("--q", "-q", "--q0", "--from-q", "--pose", "--xyz", "--rpy")
+_VALUE_OPTIONS = (
+    "--q", "-q", "--q0", "--from-q", "--pose", "--xyz", "--rpy", "--qd", "--qdd", "--gravity",
+)  # fmt: skip
 
 
 def _gather_q(argv: list[str]) -> list[str]:
@@ -240,6 +252,38 @@ def cmd_ik(robot: Robot, args: argparse.Namespace) -> dict:
     return {"text": text, "json": data, "code": 0 if r.success else 1}
 
 
+def cmd_dynamics(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    gravity: np.ndarray,
+    show: Sequence[str] = (),
+) -> dict:
+    """τ of the motion (q, q̇, q̈), and any of D, C, g named in ``show``."""
+    tau = robot.inverse_dynamics(q, qd, qdd, gravity=gravity)
+    vec = ", ".join
+    text = [
+        _header(robot, q),
+        f"qd = [{vec(fmt_number(x) for x in qd)}], qdd = [{vec(fmt_number(x) for x in qdd)}], "
+        f"gravity = [{vec(fmt_number(x) for x in gravity)}]",
+        f"tau = D qdd + C qd + g + friction =\n{format_matrix(tau)}",
+    ]
+    data: dict = {"qd": qd.tolist(), "qdd": qdd.tolist(), "gravity": gravity.tolist()}
+    data["tau"] = tau.tolist()
+    parts = {
+        "mass_matrix": ("D (mass matrix)", lambda: robot.mass_matrix(q)),
+        "coriolis": ("C (Coriolis matrix, Christoffel form)", lambda: robot.coriolis_matrix(q, qd)),
+        "gravity_torque": ("g (gravity torque)", lambda: robot.gravity_torque(q, gravity)),
+    }
+    for key in show:
+        title, value = parts[key]
+        m = value()
+        text.append(f"{title} =\n{format_matrix(m)}")
+        data[key] = m.tolist()
+    return {"text": "\n".join(text), "json": data}
+
+
 def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
@@ -259,8 +303,8 @@ def cmd_models(args: argparse.Namespace) -> int:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="robokin",
-        description="Kinematics of robot manipulators: forward kinematics, Jacobians, singularities, "
-        "inverse kinematics.",
+        description="Kinematics and dynamics of robot manipulators: forward kinematics, "
+        "Jacobians, singularities, inverse kinematics, inverse dynamics.",
         epilog="MODEL is a built-in model name (see 'robokin models') or a .dh/.toml file. "
         "--q takes one value per joint; expressions such as pi/4 or 90° are allowed.",
     )
@@ -329,6 +373,20 @@ def _parser() -> argparse.ArgumentParser:
     ikp.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
     ikp.add_argument("--param", "-p", action="append", default=[], metavar="NAME=VALUE")
     ikp.add_argument("--json", action="store_true", help="print JSON instead of text")
+    dyn = sub.add_parser(
+        "dynamics", help="joint torques of a motion (inverse dynamics), and D, C, g"
+    )
+    common(dyn)
+    dyn.add_argument("--qd", help="joint velocities (default: zeros)")
+    dyn.add_argument("--qdd", help="joint accelerations (default: zeros)")
+    dyn.add_argument("--gravity", default="0 0 -9.81", help="gravity vector (default: 0 0 -9.81)")
+    for flag, what in (
+        ("--mass-matrix", "the mass matrix D(q)"),
+        ("--coriolis", "the Coriolis matrix C(q, qd)"),
+        ("--gravity-torque", "the gravity torque g(q)"),
+    ):
+        dyn.add_argument(flag, action="store_true", help=f"also print {what}")
+    dyn.add_argument("--all", action="store_true", help="print D, C and g too")
     mod = sub.add_parser("models", help="list the built-in models")
     mod.add_argument("--json", action="store_true")
     return p
@@ -340,6 +398,14 @@ _COMMANDS = {
     "singularity": lambda robot, q, args: cmd_singularity(robot, q, args.task, args.tol),
     "report": lambda robot, q, args: cmd_report(robot, q),
     "ik": lambda robot, q, args: cmd_ik(robot, args),
+    "dynamics": lambda robot, q, args: cmd_dynamics(
+        robot,
+        q,
+        _q(robot, args.qd, "--qd"),
+        _q(robot, args.qdd, "--qdd"),
+        _gravity(args.gravity),
+        [k for k in ("mass_matrix", "coriolis", "gravity_torque") if args.all or getattr(args, k)],
+    ),
 }
 
 

@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList};
 
+mod dynamics;
 mod ik_numeric;
 
 use robokin::batch::for_each_config;

@@ -1,11 +1,13 @@
-//! robokin: kinematics of robot manipulators.
+//! robokin: kinematics and dynamics of robot manipulators.
 //!
 //! Every model compiles into one [`model::Chain`]: per joint a fixed placement then a motion
 //! about or along the local z axis, and a fixed tool transform. [`kinematics`] computes poses
 //! and Jacobians on it, [`singularity`] analyses rank, [`ik`] solves for joint values,
+//! [`dynamics`] computes torques, mass and Coriolis matrices, accelerations and motions,
 //! [`batch`] runs many configurations in parallel.
 
 pub mod batch;
+pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
 pub mod linalg;
