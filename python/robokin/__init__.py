@@ -9,6 +9,7 @@
 from . import models
 from .errors import Error, InputError, InputTypeError, InternalError, ModelError, TableError
 from .links import Fixed, Joint, Prismatic, Revolute
+from .mechanism import Mechanism
 from .report import SingularityReport, format_matrix
 from .robot import Robot, task_rows
 from .table import DHTable, parse_table, parse_toml
@@ -21,6 +22,7 @@ __all__ = [
     "InputTypeError",
     "InternalError",
     "Joint",
+    "Mechanism",
     "ModelError",
     "Prismatic",
     "Revolute",

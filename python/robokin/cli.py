@@ -131,15 +131,14 @@ def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
         r = models.load(name)
-        rows.append(
-            {"name": name, "n": r.n, "joints": r.joint_types, "description": r.description or ""}
-        )
+        joints = r.joint_types if isinstance(r, Robot) else "mechanism"
+        rows.append({"name": name, "n": r.n, "joints": joints, "description": r.description or ""})
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         width = max(len(r["name"]) for r in rows)
         for r in rows:
-            print(f"{r['name']:<{width}}  {r['n']:>2}  {r['joints']:<8} {r['description']}")
+            print(f"{r['name']:<{width}}  {r['n']:>2}  {r['joints']:<9} {r['description']}")
     return 0
 
 

@@ -9,6 +9,7 @@ import ast
 import math
 import re
 from collections.abc import Callable, Mapping
+from typing import Any
 
 from .errors import Error
 
@@ -157,3 +158,74 @@ def evaluate(tree: ast.expr, env: Mapping[str, float] | None = None) -> float:
 def value(text: str, env: Mapping[str, float] | None = None) -> float:
     """Evaluates ``text`` in one step: ``value("pi/4")`` is ``0.785…``."""
     return evaluate(parse(text), env)
+
+
+#: The largest exponent (in size) :func:`to_sympy` accepts on a base that is not a constant.
+MAX_POWER = 4
+#: Constant powers with a larger exponent, or a power in their base, become floats in
+#: :func:`to_sympy`: exactly, ``1.0000001**1e9`` would be a rational of billions of digits.
+_MAX_EXACT_POWER = 64
+
+
+def _has_power(tree: ast.expr) -> bool:
+    return any(isinstance(n, ast.BinOp) and isinstance(n.op, ast.Pow) for n in ast.walk(tree))
+
+
+def to_sympy(tree: ast.expr, symbol: Callable[[str], Any]) -> Any:
+    """The sympy expression of a tree from :func:`parse` (sympy is imported only here): names
+    become ``symbol(name)``, ``pi`` is π, ``0.5`` the rational 1/2.
+
+    Nothing is computed that could run away: a constant subexpression is first evaluated in
+    floating point (:func:`evaluate`, which refuses ``9**9**9`` and complex values), and kept
+    exact unless it raises to a power above 64 or to a power of a power; a power of a
+    non-constant base needs a constant exponent, a multiple of 1/2 of size at most
+    :data:`MAX_POWER`, and no power inside its base."""
+    import sympy as sp
+
+    functions = {
+        "sqrt": sp.sqrt,
+        "sin": sp.sin,
+        "cos": sp.cos,
+        "tan": sp.tan,
+        "radians": lambda x: x * sp.pi / 180,
+        "degrees": lambda x: x * 180 / sp.pi,
+    }
+    text = _short(ast.unparse(tree))
+
+    def conv(node: ast.expr, checked: bool) -> Any:
+        """``checked``: an ancestor constant subtree evaluated in floats."""
+        if not checked and not names(node):
+            evaluate(node)
+            checked = True
+        if isinstance(node, ast.Constant):
+            v = node.value
+            return sp.Integer(v) if isinstance(v, int) else sp.Rational(repr(v))
+        if isinstance(node, ast.Name):
+            return sp.pi if node.id == "pi" else symbol(node.id)
+        if isinstance(node, ast.UnaryOp):
+            v = conv(node.operand, checked)
+            return -v if isinstance(node.op, ast.USub) else v
+        if isinstance(node, ast.Call):
+            assert isinstance(node.func, ast.Name)
+            return functions[node.func.id](conv(node.args[0], checked))
+        assert isinstance(node, ast.BinOp)
+        if isinstance(node.op, ast.Pow):
+            if names(node.left):
+                if names(node.right) or _has_power(node.left):
+                    raise ExprError(f"'{text}': a power needs a constant exponent, no power inside")
+                e = evaluate(node.right)
+                if abs(e) > MAX_POWER or (2 * e) % 1:
+                    raise ExprError(
+                        f"'{text}': exponents are multiples of 1/2 up to {MAX_POWER}, got {e:g}"
+                    )
+            elif abs(evaluate(node.right)) > _MAX_EXACT_POWER or _has_power(node.left):
+                return sp.Float(evaluate(node))
+        return _BINARY[type(node.op)](conv(node.left, checked), conv(node.right, checked))
+
+    try:
+        out = conv(tree, False)
+    except RecursionError:
+        raise ExprError(f"'{text}' is nested too deeply") from None
+    if out.has(sp.zoo, sp.oo, -sp.oo, sp.nan, sp.I):
+        raise ExprError(f"'{text}' is not a finite real expression")
+    return out

@@ -1,5 +1,6 @@
 """The zoo: arms from the course assignment and from manufacturers, as data files in
-``models/data`` (``.dh`` tables or ``.toml`` models), not code."""
+``models/data`` (``.dh`` tables or ``.toml`` models), not code. A ``.toml`` file with
+``kind = "mechanism"`` is a :class:`robokin.Mechanism` (bodies and their dynamics)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..errors import ModelError
+from ..mechanism import Mechanism, is_mechanism
 from ..robot import Robot
 
 _SUFFIXES = (".dh", ".toml")
@@ -43,7 +45,11 @@ def path(name: str) -> Path:
     return p
 
 
-def load(name: str, params: dict[str, float] | None = None, **kwargs: float) -> Robot:
+def load(name: str, params: dict[str, float] | None = None, **kwargs: float) -> Robot | Mechanism:
     """The built-in model ``name`` (see :func:`available`); keyword arguments (or ``params``)
-    override its parameters, e.g. ``load("planar_2r", l1=0.5)``."""
-    return Robot.load(path(name), params, **kwargs)
+    override its parameters, e.g. ``load("planar_2r", l1=0.5)``. Mechanism files give a
+    :class:`robokin.Mechanism`, the others a :class:`robokin.Robot`."""
+    p = path(name)
+    if p.suffix == ".toml" and is_mechanism(p.read_text(encoding="utf-8")):
+        return Mechanism.load(p, params, **kwargs)
+    return Robot.load(p, params, **kwargs)
