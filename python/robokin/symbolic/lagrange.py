@@ -32,7 +32,7 @@ from sympy.simplify.fu import TR8
 from ..errors import InputError, InputTypeError, ModelError
 from .symbols import acceleration, parameter, velocity
 
-__all__ = ["Body", "Lagrangian", "NumericDynamics", "PlanarBody", "tidy"]
+__all__ = ["Body", "Lagrangian", "NumericDynamics", "NumericFunction", "PlanarBody", "tidy"]
 
 
 def _sympify(x: Any, what: str) -> sp.Expr:
@@ -394,71 +394,87 @@ def _bind(params: list[sp.Symbol], values: Mapping[str, Any]) -> dict[sp.Symbol,
     return out
 
 
+def _array(name: str, x: Any, n: int) -> np.ndarray:
+    try:
+        a = np.asarray(x, dtype=float)
+    except (ValueError, TypeError):
+        raise InputTypeError(f"{name} must be an array of real numbers") from None
+    if a.ndim == 0 or a.shape[-1] != n:
+        raise InputError(f"{name} must have shape ({n},) or (..., {n}), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"{name} must be finite")
+    return a
+
+
+def _lead(named: Mapping[str, np.ndarray]) -> tuple[int, ...]:
+    try:
+        return np.broadcast_shapes(*(a.shape[:-1] for a in named.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {a.shape}" for k, a in named.items())
+        raise InputError(f"the leading shapes of {shapes} do not broadcast") from None
+
+
+class NumericFunction:
+    """Expressions compiled with ``sympy.lambdify`` for numpy, parameters bound: called with
+    one array per group of symbols in ``args`` (``q`` of shape ``(..., n)``, ``qd`` …), it
+    returns the entries in ``shape`` after the broadcast leading shape."""
+
+    def __init__(
+        self,
+        exprs: Sequence[sp.Expr],
+        args: Mapping[str, Sequence[sp.Symbol]],
+        values: Mapping[sp.Symbol, float],
+        shape: tuple[int, ...],
+    ) -> None:
+        self.args = {name: len(group) for name, group in args.items()}
+        self.shape = shape
+        flat = [sp.sympify(e).xreplace(values) for e in exprs]
+        self._fn = sp.lambdify([s for g in args.values() for s in g], flat, "numpy", cse=True)
+
+    def __call__(self, *arrays: Any) -> np.ndarray:
+        named = {k: _array(k, a, n) for (k, n), a in zip(self.args.items(), arrays, strict=True)}
+        lead = _lead(named)
+        cols = [
+            c
+            for a in named.values()
+            for c in np.moveaxis(np.broadcast_to(a, lead + a.shape[-1:]), -1, 0)
+        ]
+        with np.errstate(all="ignore"):
+            entries = self._fn(*cols)
+        out = np.stack([np.broadcast_to(np.asarray(e, dtype=float), lead) for e in entries], -1)
+        if not np.all(np.isfinite(out)):
+            raise InputError("the expressions are not finite at this configuration")
+        return out.reshape(lead + self.shape)
+
+
 class NumericDynamics:
     """D(q), C(q, q̇), g(q) and τ of a :class:`Lagrangian` with its parameters bound, as
     numpy functions. Arguments have shape ``(n,)`` or ``(..., n)``; the leading shape is kept."""
 
     def __init__(self, lagrangian: Lagrangian, values: Mapping[str, Any]) -> None:
-        self.n = lagrangian.n
+        self.n = n = lagrangian.n
         self.values = _bind(lagrangian.parameters, values)
-        q, qd = lagrangian.coordinates, lagrangian.velocities
-
-        def compile_(m: sp.MatrixBase, args: tuple) -> Any:
-            flat = [sp.sympify(e).xreplace(self.values) for e in m]
-            return sp.lambdify(args, flat, modules="numpy", cse=True)
-
-        self._mass = compile_(lagrangian.mass_matrix(), q)
-        self._coriolis = compile_(lagrangian.coriolis_matrix(), q + qd)
-        self._gravity = compile_(lagrangian.gravity_vector(), q)
-
-    def _args(self, name: str, x: Any) -> np.ndarray:
-        try:
-            a = np.asarray(x, dtype=float)
-        except (ValueError, TypeError):
-            raise InputTypeError(f"{name} must be an array of real numbers") from None
-        if a.ndim == 0 or a.shape[-1] != self.n:
-            raise InputError(f"{name} must have shape (..., {self.n}), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise InputError(f"{name} must be finite")
-        return a
-
-    @staticmethod
-    def _lead(args: list[np.ndarray]) -> tuple[int, ...]:
-        try:
-            return np.broadcast_shapes(*(a.shape[:-1] for a in args))
-        except ValueError:
-            shapes = " and ".join(str(a.shape) for a in args)
-            raise InputError(f"the leading shapes of {shapes} do not broadcast") from None
-
-    def _eval(self, fn: Any, args: list[np.ndarray], shape: tuple[int, ...]) -> np.ndarray:
-        lead = self._lead(args)
-        cols = [
-            c for a in args for c in np.moveaxis(np.broadcast_to(a, lead + a.shape[-1:]), -1, 0)
-        ]
-        with np.errstate(all="ignore"):
-            entries = fn(*cols)
-        out = np.stack([np.broadcast_to(np.asarray(e, dtype=float), lead) for e in entries], -1)
-        if not np.all(np.isfinite(out)):
-            raise InputError("the dynamics is not finite at this configuration")
-        return out.reshape(lead + shape)
+        q, qd = {"q": lagrangian.coordinates}, {"qd": lagrangian.velocities}
+        self._mass = NumericFunction(lagrangian.mass_matrix(), q, self.values, (n, n))
+        self._coriolis = NumericFunction(lagrangian.coriolis_matrix(), q | qd, self.values, (n, n))
+        self._gravity = NumericFunction(lagrangian.gravity_vector(), q, self.values, (n,))
 
     def mass_matrix(self, q: Any) -> np.ndarray:
         """D(q), shape (..., n, n)."""
-        return self._eval(self._mass, [self._args("q", q)], (self.n, self.n))
+        return self._mass(q)
 
     def coriolis_matrix(self, q: Any, qd: Any) -> np.ndarray:
         """C(q, q̇), shape (..., n, n)."""
-        return self._eval(
-            self._coriolis, [self._args("q", q), self._args("qd", qd)], (self.n, self.n)
-        )
+        return self._coriolis(q, qd)
 
     def gravity_torque(self, q: Any) -> np.ndarray:
         """g(q), shape (..., n)."""
-        return self._eval(self._gravity, [self._args("q", q)], (self.n,))
+        return self._gravity(q)
 
     def inverse_dynamics(self, q: Any, qd: Any, qdd: Any) -> np.ndarray:
         """τ = D(q) q̈ + C(q, q̇) q̇ + g(q), shape (..., n)."""
-        q, qd, qdd = self._args("q", q), self._args("qd", qd), self._args("qdd", qdd)
-        self._lead([q, qd, qdd])
+        n = self.n
+        qdd = _array("qdd", qdd, n)
+        _lead({"q": _array("q", q, n), "qd": _array("qd", qd, n), "qdd": qdd})
         D, C, g = self.mass_matrix(q), self.coriolis_matrix(q, qd), self.gravity_torque(q)
         return np.einsum("...ij,...j->...i", D, qdd) + np.einsum("...ij,...j->...i", C, qd) + g
