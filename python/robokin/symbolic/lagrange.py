@@ -27,7 +27,6 @@ from typing import Any
 
 import numpy as np
 import sympy as sp
-from sympy.simplify.fu import TR8
 
 from ..errors import InputError, InputTypeError, ModelError
 from .symbols import acceleration, parameter, velocity
@@ -135,21 +134,98 @@ class PlanarBody(Body):
         )
 
 
-def _by_trig(e: sp.Expr) -> dict[sp.Expr, sp.Expr]:
-    """``e`` (a sum, linear in its sines and cosines) as {sine or cosine or 1: coefficient}."""
-    trig = sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key)
-    return sp.collect(e, trig, evaluate=False) if trig else {sp.S.One: e}
+Fourier = dict[tuple[sp.Rational, ...], sp.Expr]
 
 
-def tidy(e: sp.Expr, group: Sequence[sp.Symbol] = ()) -> sp.Expr:
-    """``e`` in the canonical form described in the module docstring: products of sines and
-    cosines turned into sums; terms grouped on the symbols ``group`` (the masses,
-    ``m2 (l1² + lc2² + 2 l1 lc2 cos q2)``), except that a sine or cosine that comes with
-    several of them is kept whole (``(l2 lc3 m3 − l1 lc4 m4) cos(q1 − q2)``); coefficients
-    factored."""
-    e = sp.expand(TR8(sp.expand(e)))
-    parts = sp.collect(e, list(group), evaluate=False) if group else {sp.S.One: e}
-    split = {key: _by_trig(coeff) for key, coeff in parts.items()}
+def _linear(arg: sp.Expr, coords: Sequence[sp.Symbol]) -> tuple[tuple, sp.Expr] | None:
+    """``arg = k · q + c0`` with rational k: (k, c0), or None."""
+    k = dict.fromkeys(coords, sp.S.Zero)
+    c0 = sp.S.Zero
+    for term in sp.Add.make_args(sp.expand(arg)):
+        coeff, rest = term.as_coeff_Mul()
+        if rest in k and coeff.is_Rational:
+            k[rest] += coeff
+        elif term.has(*coords):
+            return None
+        else:
+            c0 += term
+    key = tuple(k.values())
+    return (key, c0) if any(key) else None
+
+
+def _fourier(e: sp.Expr, coords: Sequence[sp.Symbol]) -> Fourier:
+    """``e`` as ``Σ_k a_k exp(i k·q)``: {k: a_k}, the a_k free of sines and cosines of the
+    coordinates (other factors, such as ``tan q1`` or a prismatic ``q3``, stay in them)."""
+    zero = (sp.S.Zero,) * len(coords)
+    if not e.has(*coords):
+        return {zero: e}
+    if e.is_Add:
+        out: dict[tuple, list[sp.Expr]] = {}
+        for a in e.args:
+            for k, v in _fourier(a, coords).items():
+                out.setdefault(k, []).append(v)
+        return {k: sp.Add(*v) for k, v in out.items()}
+    if e.is_Mul:
+        acc: Fourier = {zero: sp.S.One}
+        for a in e.args:
+            acc = _times(acc, _fourier(a, coords))
+        return acc
+    if e.is_Pow and e.exp.is_Integer and e.exp > 0:
+        base, acc = _fourier(e.base, coords), {zero: sp.S.One}
+        for _ in range(int(e.exp)):
+            acc = _times(acc, base)
+        return acc
+    if isinstance(e, sp.cos | sp.sin):
+        lin = _linear(e.args[0], coords)
+        if lin is not None:
+            k, c0 = lin
+            up, down = sp.cos(c0) + sp.I * sp.sin(c0), sp.cos(c0) - sp.I * sp.sin(c0)
+            minus = tuple(-x for x in k)
+            if isinstance(e, sp.cos):
+                return {k: up / 2, minus: down / 2}
+            return {k: up / (2 * sp.I), minus: -down / (2 * sp.I)}
+    return {zero: e}
+
+
+def _times(a: Fourier, b: Fourier) -> Fourier:
+    out: dict[tuple, list[sp.Expr]] = {}
+    for ka, va in a.items():
+        for kb, vb in b.items():
+            out.setdefault(tuple(x + y for x, y in zip(ka, kb, strict=True)), []).append(va * vb)
+    return {k: sp.expand(sp.Add(*v)) for k, v in out.items()}
+
+
+def _by_trig(e: sp.Expr, coords: Sequence[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
+    """``e`` as ``{1 or cos(k·q) or sin(k·q): coefficient}``: products and powers of sines
+    and cosines of the coordinates turned into sums (exactly, through exp(i k·q))."""
+    series = _fourier(e, coords)
+    out: dict[sp.Expr, sp.Expr] = {}
+    for k, a in series.items():
+        nonzero = [x for x in k if x != 0]
+        if not nonzero:
+            out[sp.S.One] = sp.expand(a)
+            continue
+        if nonzero[0] < 0:
+            continue  # taken with its mirror −k
+        minus = tuple(-x for x in k)
+        b = series.get(minus, sp.S.Zero)
+        arg = sp.Add(*(x * q for x, q in zip(k, coords, strict=True)))
+        out[sp.cos(arg)] = sp.expand(a + b)
+        out[sp.sin(arg)] = sp.expand(sp.I * (a - b))
+    return {t: v for t, v in out.items() if v != 0}
+
+
+def tidy(e: sp.Expr, coordinates: Sequence[sp.Symbol], group: Sequence[sp.Symbol] = ()) -> sp.Expr:
+    """``e`` in the canonical form described in the module docstring: products and powers of
+    sines and cosines of the ``coordinates`` turned into sums; terms grouped on the symbols
+    ``group`` (the masses, ``m2 (l1² + lc2² + 2 l1 lc2 cos q2)``), except that a sine or
+    cosine that comes with several of them is kept whole (``(l2 lc3 m3 − l1 lc4 m4) cos(q1 −
+    q2)``); coefficients factored."""
+    split: dict[sp.Expr, dict[sp.Expr, sp.Expr]] = {}
+    for t, coeff in _by_trig(sp.sympify(e), list(coordinates)).items():
+        parts = sp.collect(coeff, list(group), evaluate=False) if group else {sp.S.One: coeff}
+        for key, c in parts.items():
+            split.setdefault(key, {})[t] = c
     seen: dict[sp.Expr, int] = {}
     for key, terms in split.items():
         for t in terms:
@@ -258,7 +334,7 @@ class Lagrangian:
         return sorted(free, key=sp.default_sort_key)
 
     def _tidy(self, e: sp.Expr) -> sp.Expr:
-        return tidy(e, self._masses)
+        return tidy(e, self.coordinates, self._masses)
 
     # --------------------------------------------------------------------------- energies
 
