@@ -210,7 +210,9 @@ def _seed_tables():
 
 
 SEED_TABLES = _seed_tables()
-SEED_TOMLS = [p.read_text(encoding="utf-8") for p in sorted(DATA.glob("*.toml"))]
+_TOMLS = [p.read_text(encoding="utf-8") for p in sorted(DATA.glob("*.toml"))]
+SEED_TOMLS = [t for t in _TOMLS if not rk.mechanism.is_mechanism(t)]
+SEED_MECHANISMS = [t for t in _TOMLS if rk.mechanism.is_mechanism(t)]
 INSERTS = [
     "-", " ", "  ", "\t", "|", "\n", "#", "$", "→", "q1", "q9", "π", "°", "(", ")", "*", "/", "+", "=",
     ":", ",", "[", "]", "{", "}", "'", '"', "x", "0", "1e308", "-π/2", "sqrt(", "nan", "inf", "true",
@@ -219,7 +221,9 @@ INSERTS = [
 
 
 @st.composite
-def mutated(draw, seeds):
+def mutated(draw, seeds, inserts=INSERTS):
+    """Random insertions (from ``inserts``), deletions, replacements and line swaps,
+    duplications and drops applied to one of ``seeds``."""
     text = draw(st.sampled_from(seeds))
     for _ in range(draw(st.integers(1, 6))):
         op = draw(
@@ -228,11 +232,11 @@ def mutated(draw, seeds):
         i = draw(st.integers(0, len(text)))
         j = min(len(text), i + draw(st.integers(0, 12)))
         if op == "insert":
-            text = text[:i] + draw(st.sampled_from(INSERTS)) + text[i:]
+            text = text[:i] + draw(st.sampled_from(inserts)) + text[i:]
         elif op == "delete":
             text = text[:i] + text[j:]
         elif op == "replace":
-            text = text[:i] + draw(st.sampled_from(INSERTS)) + text[j:]
+            text = text[:i] + draw(st.sampled_from(inserts)) + text[j:]
         else:
             lines = text.split("\n")
             a = draw(st.integers(0, len(lines) - 1))
