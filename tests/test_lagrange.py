@@ -280,7 +280,10 @@ def test_numeric_batches_keep_the_leading_shape(remote_file):
 
 def test_tool_position_and_parameter_overrides(remote_file):
     m = rk.models.load("planar_2r_remote", l1=0.5, l2=2.0)
-    assert m.params["l1"] == 0.5 and m.params["lc2"] == remote_file.params["lc2"] == 0.5
+    # defaults that are expressions follow the overrides: lc1 = l1/2, I2 = m2 l2² / 12
+    assert m.params["lc1"] == 0.25 and m.params["lc2"] == 1.0 and remote_file.params["lc2"] == 0.5
+    assert m.params["I2"] == pytest.approx(4 / 12)
+    assert rk.models.load("planar_2r_remote", lc1=0.1, l1=2.0).params["lc1"] == 0.1
     # q2 is the absolute angle of link 2: at q = (0, π/2) it points straight up
     np.testing.assert_allclose(m.tool_position([0.0, np.pi / 2]), [0.5, 2.0], atol=1e-15)
     np.testing.assert_allclose(m.tool_position([np.pi / 2, np.pi / 2]), [0.0, 2.5], atol=1e-15)

@@ -11,8 +11,8 @@ The TOML format (``kind = "mechanism"``)::
     actuation = [[1, 0], [-1, 1]]      # optional: joint angles θ = A q (see below)
 
     [params]                           # every name the expressions use, with its default:
-    l1 = 1.0                           #   a number or an expression of earlier parameters,
-    m1 = { value = 1.0, description = "mass of link 1 [kg]" }
+    l1 = 1.0                           #   a number or an expression of earlier parameters
+    m1 = { value = 1.0, description = "mass of link 1 [kg]" }   # (evaluated after overrides)
 
     [[bodies]]                         # one table per rigid body
     name = "link 1"
@@ -239,6 +239,7 @@ class Mechanism:
             raise TableError("[params] must be a table of name = value")
         self.defaults: dict[str, float] = {}
         self.descriptions: dict[str, str] = {}
+        self._default_trees: dict[str, ast.expr] = {}
         for k, v in params.items():
             if k in ("pi", *expr.FUNCTIONS) or _RESERVED.match(k) or not k.isidentifier():
                 raise TableError(
@@ -255,7 +256,8 @@ class Mechanism:
             if isinstance(v, bool) or not isinstance(v, int | float | str):
                 raise TableError(f"[params] {k} must be a number or an expression, got {v!r}")
             try:
-                self.defaults[k] = expr.value(str(v), self.defaults)
+                self._default_trees[k] = tree = expr.parse(str(v))
+                self.defaults[k] = expr.evaluate(tree, self.defaults)
             except expr.ExprError as e:
                 raise TableError(f"[params] {k}: {e}") from None
 
@@ -285,13 +287,18 @@ class Mechanism:
             raise ModelError(
                 f"{', '.join(extra)} is not a parameter of this mechanism (its parameters: {have})"
             )
-        env = dict(self.defaults)
         for k, v in params.items():
             if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
                 raise ModelError(f"parameter {k} must be a number, got {v!r}")
             if not math.isfinite(v):
                 raise ModelError(f"parameter {k} must be finite, got {v!r}")
-            env[k] = float(v)
+        # Defaults that are expressions follow the overrides (I2 = m2*l2**2/12 with m2=2).
+        env: dict[str, float] = {}
+        for k, tree in self._default_trees.items():
+            try:
+                env[k] = float(params[k]) if k in params else expr.evaluate(tree, env)
+            except expr.ExprError as e:
+                raise ModelError(f"parameter {k}: {e}") from None
         return env
 
     @classmethod
