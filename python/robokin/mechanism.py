@@ -46,6 +46,7 @@ import numpy as np
 
 from . import expr
 from .errors import ModelError, TableError
+from .table import check_entry, read_model_file, toml_document
 
 if TYPE_CHECKING:
     from .symbolic.lagrange import Lagrangian, NumericDynamics, NumericFunction
@@ -103,13 +104,7 @@ class _Body:
 
     def __init__(self, spec: Any, i: int, coords: set[str], params: set[str]) -> None:
         where = f"body {i}"
-        if not isinstance(spec, dict):
-            raise TableError(f"{where}: each [[bodies]] entry must be a table")
-        bad = sorted(set(spec) - _BODY_KEYS)
-        if bad:
-            raise TableError(
-                f"{where}: unknown key(s) {', '.join(bad)}; expected {', '.join(sorted(_BODY_KEYS))}"
-            )
+        check_entry(spec, where, "bodies", _BODY_KEYS)
         name = spec.get("name", f"body {i}")
         if not isinstance(name, str):
             raise TableError(f"{where}: name must be a string, got {name!r}")
@@ -183,19 +178,9 @@ class Mechanism:
     bound parameters, for ``q`` of shape ``(n,)`` or ``(..., n)``."""
 
     def __init__(self, text: str, params: dict[str, float] | None = None, **kwargs: float) -> None:
-        if not isinstance(text, str):
-            raise TableError(f"a mechanism file must be text, got {type(text).__name__}")
-        try:
-            doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as e:
-            raise TableError(f"not valid TOML: {e}") from None
+        doc = toml_document(text, "a mechanism file", _TOP_KEYS)
         if doc.get("kind") != "mechanism":
             raise TableError('a mechanism file says kind = "mechanism"')
-        unknown = sorted(set(doc) - _TOP_KEYS)
-        if unknown:
-            raise TableError(
-                f"unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(_TOP_KEYS))}"
-            )
         for key in ("name", "description", "source"):
             if key in doc and not isinstance(doc[key], str):
                 raise TableError(f"{key} must be a string, got {doc[key]!r}")
@@ -308,12 +293,7 @@ class Mechanism:
         """A mechanism from a TOML file; keyword arguments (or ``params``) override its
         parameters."""
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ModelError(f"no such file: {p}") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise ModelError(f"cannot read {p}: {e}") from None
+        text = read_model_file(p)
         try:
             m = cls(text, params, **kwargs)
         except TableError as e:

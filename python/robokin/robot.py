@@ -14,7 +14,7 @@ from . import _core
 from .errors import InputError, InputTypeError, ModelError, TableError
 from .links import Fixed, Joint, Link, Prismatic, Revolute
 from .report import ROW_NAMES, SingularityReport, fmt_number
-from .table import DHTable, parse_table, parse_toml
+from .table import DHTable, parse_table, parse_toml, read_model_file
 
 ArrayLike = Any
 
@@ -204,12 +204,7 @@ class Robot:
         keyword arguments (or ``params``) bind its parameters."""
         params = {**(params or {}), **kwargs}
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ModelError(f"no such file: {p}") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise ModelError(f"cannot read {p}: {e}") from None
+        text = read_model_file(p)
         suffix = p.suffix.lower()
         try:
             if suffix == ".toml":

@@ -22,12 +22,13 @@ import math
 import re
 import tomllib
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import expr
-from .errors import TableError
+from .errors import ModelError, TableError
 from .links import Fixed, Link, Prismatic, Revolute
 
 COLUMNS = ("d", "theta", "a", "alpha")
@@ -695,23 +696,48 @@ _TOP_KEYS = {
 }
 
 
+def check_entry(entry: Any, where: str, array: str, keys: set[str]) -> None:
+    """An entry of a TOML array of tables (``[[array]]``) is a table with only ``keys``."""
+    if not isinstance(entry, dict):
+        raise TableError(f"{where}: each [[{array}]] entry must be a table")
+    bad = sorted(set(entry) - keys)
+    if bad:
+        raise TableError(
+            f"{where}: unknown key(s) {', '.join(bad)}; expected {', '.join(sorted(keys))}"
+        )
+
+
+def toml_document(text: str, what: str, keys: set[str]) -> dict[str, Any]:
+    """``text`` parsed as TOML, with only ``keys`` at the top level."""
+    if not isinstance(text, str):
+        raise TableError(f"{what} must be text, got {type(text).__name__}")
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise TableError(f"not valid TOML: {e}") from None
+    unknown = sorted(set(doc) - keys)
+    if unknown:
+        raise TableError(f"unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(keys))}")
+    return doc
+
+
+def read_model_file(path: Path) -> str:
+    """The text of a model file, or a ModelError saying why it cannot be read."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelError(f"no such file: {path}") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ModelError(f"cannot read {path}: {e}") from None
+
+
 def parse_toml(text: str) -> DHTable:
     """Reads the TOML model format: top-level ``name``, ``description``, ``source``,
     ``convention``, ``home``, ``[params]``, ``[tool]``/``[base]`` (xyz, rpy) and ``[[joints]]``
     with ``type`` ("R", "P" or "fixed"), ``theta``, ``d``, ``a``, ``alpha`` (numbers or
     expressions; for R the θ value is the offset, for P the d value), ``qlim``, ``name``,
     ``mass``, ``com``, ``inertia``."""
-    if not isinstance(text, str):
-        raise TableError(f"a TOML model must be text, got {type(text).__name__}")
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise TableError(f"not valid TOML: {e}") from None
-    unknown = sorted(set(doc) - _TOP_KEYS)
-    if unknown:
-        raise TableError(
-            f"unknown key(s) {', '.join(unknown)}; expected {', '.join(sorted(_TOP_KEYS))}"
-        )
+    doc = toml_document(text, "a TOML model", _TOP_KEYS)
     for key in ("name", "description", "source", "convention"):
         if key in doc and not isinstance(doc[key], str):
             raise TableError(f"{key} must be a string, got {doc[key]!r}")
@@ -731,13 +757,7 @@ def parse_toml(text: str) -> DHTable:
     rows = []
     for i, j in enumerate(joints, 1):
         where = f"joint {i}"
-        if not isinstance(j, dict):
-            raise TableError(f"{where}: each [[joints]] entry must be a table")
-        bad = sorted(set(j) - _JOINT_KEYS)
-        if bad:
-            raise TableError(
-                f"{where}: unknown key(s) {', '.join(bad)}; expected {', '.join(sorted(_JOINT_KEYS))}"
-            )
+        check_entry(j, where, "joints", _JOINT_KEYS)
         kind = str(j.get("type", "")).strip()
         kind = {"revolute": "R", "prismatic": "P", "r": "R", "p": "P"}.get(kind.lower(), kind)
         if kind not in ("R", "P", "fixed"):
