@@ -342,7 +342,7 @@ def test_random_spatial_arms_against_rtb(seed):
     T = sp.eye(4)
     for i in range(n):
         d, a = (rational(x) for x in rng.uniform(-0.5, 0.5, 2))
-        alpha = sp.pi * int(rng.choice([-1, 0, 1, 2])) / 2 + sp.pi * int(rng.integers(0, 2)) / 3
+        alpha = sp.pi * int(rng.choice([-1, 1, 2])) / 2  # spatial; generic twists are slow in sympy
         mass = rational(rng.uniform(0.5, 2))
         com = [rational(x) for x in rng.uniform(-0.3, 0.3, 3)]
         L = rng.uniform(-0.05, 0.05, (3, 3))

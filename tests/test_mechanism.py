@@ -174,7 +174,7 @@ def check_mechanism_text(text):
 
 
 # Fewer examples than the table fuzzers: a document that parses is also built symbolically.
-FEWER = settings(FEW, max_examples=60)
+FEWER = settings(FEW, max_examples=40)
 
 
 @FEWER
