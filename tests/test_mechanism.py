@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from test_fuzz import FEW, SEED_MECHANISMS, call, mutated
 
 import robokin as rk
+import robokin.cli
 from robokin.symbolic import Body, Lagrangian, joint, parameter
 
 HEAD = 'kind = "mechanism"\ncoordinates = ["q1"]\n[params]\nm = 1\nl = 0.5\ng = 9.81\n'
@@ -31,6 +32,11 @@ def test_a_minimal_mechanism():
     assert m.gravity_torque([0.3])[0] == 0.0
     down_y = rk.Mechanism(doc('gravity = ["0", "-g", "0"]\n'))
     assert down_y.gravity_torque([0.3])[0] == pytest.approx(0.5 * 9.81 * np.cos(0.3))
+
+
+def test_the_cli_names_a_mechanism(capsys):
+    assert rk.cli.main(["fk", "planar_2r_remote", "--q", "0", "0"]) != 0
+    assert "is a mechanism" in capsys.readouterr().err
 
 
 def test_zoo_dispatch():
@@ -222,5 +228,5 @@ def mechanism_docs(draw):
 def test_structured_mechanism_documents(text):
     check_mechanism_text(text)
     m = call(rk.Mechanism, text)
-    if m is not None and m._tool is not None:
+    if m is not None and call(m.tool_expression) is not None:
         call(m.tool_position, np.full(m.n, 0.3))

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import expr, models
-from .errors import Error
+from .errors import Error, ModelError
 from .report import fmt_number, format_matrix
 from .robot import Robot
 
@@ -31,7 +31,13 @@ def _load(spec: str, params: dict[str, float]) -> Robot:
     p = Path(spec)
     if p.suffix.lower() in (".dh", ".toml", ".txt", ".md") or p.is_file() or "/" in spec:
         return Robot.load(p, **params)
-    return models.load(spec, **params)
+    model = models.load(spec, **params)
+    if not isinstance(model, Robot):
+        raise ModelError(
+            f"'{spec}' is a mechanism (bodies and their dynamics), not an arm these commands "
+            "take; use it from Python: rk.models.load(name).symbolic()"
+        )
+    return model
 
 
 def _params(items: Sequence[str]) -> dict[str, float]:

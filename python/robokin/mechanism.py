@@ -314,8 +314,13 @@ class Mechanism:
 
     @cached_property
     def _lagrangian(self) -> Lagrangian:
-        from .symbolic import parameter
-        from .symbolic.lagrange import Lagrangian
+        try:
+            from .symbolic import parameter
+            from .symbolic.lagrange import Lagrangian
+        except ModuleNotFoundError as e:
+            raise ModelError(
+                f"a mechanism's dynamics needs sympy ({e}): pip install 'robokin[symbolic]'"
+            ) from None
 
         def sym(tree: ast.expr) -> Any:
             try:
