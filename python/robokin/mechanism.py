@@ -338,11 +338,11 @@ class Mechanism:
         none."""
         if self._tool is None:
             return None
+        L = self._lagrangian  # first: it says so if sympy is missing
         import sympy as sp
 
         from .symbolic import parameter
 
-        L = self._lagrangian
         return L.to_coordinates(
             sp.ImmutableMatrix([expr.to_sympy(t, parameter) for t in self._tool])
         )

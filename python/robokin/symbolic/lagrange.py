@@ -200,15 +200,16 @@ def _by_trig(e: sp.Expr, coords: Sequence[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     and cosines of the coordinates turned into sums (exactly, through exp(i k·q))."""
     series = _fourier(e, coords)
     out: dict[sp.Expr, sp.Expr] = {}
-    for k, a in series.items():
-        nonzero = [x for x in k if x != 0]
-        if not nonzero:
+    halves = set()  # k and −k give one cosine and one sine: keep the k whose first entry is > 0
+    for k in series:
+        first = next((x for x in k if x != 0), 0)
+        halves.add(k if first >= 0 else tuple(-x for x in k))
+    for k in sorted(halves, key=lambda k: [float(x) for x in k]):
+        a = series.get(k, sp.S.Zero)
+        if not any(k):
             out[sp.S.One] = sp.expand(a)
             continue
-        if nonzero[0] < 0:
-            continue  # taken with its mirror −k
-        minus = tuple(-x for x in k)
-        b = series.get(minus, sp.S.Zero)
+        b = series.get(tuple(-x for x in k), sp.S.Zero)
         arg = sp.Add(*(x * q for x, q in zip(k, coords, strict=True)))
         out[sp.cos(arg)] = sp.expand(a + b)
         out[sp.sin(arg)] = sp.expand(sp.I * (a - b))
