@@ -351,14 +351,18 @@ class Lagrangian:
             if b.rotation is None or b.inertia is None or b.inertia.is_zero_matrix:
                 continue
             R = self.to_coordinates(b.rotation)
-            if any(self._tidy(e) != 0 for e in R.T * R - sp.eye(3)):
+            RtR = R.T * R - sp.eye(3)  # symmetric: its upper triangle
+            if any(self._tidy(RtR[i, j]) != 0 for i in range(3) for j in range(i, 3)):
                 raise ModelError(f"body {b.name}: rotation is not orthonormal (RᵀR ≠ I)")
             Jw = sp.zeros(3, n)
             for i, qi in enumerate(self.coordinates):
-                S = (R.diff(qi) * R.T).applyfunc(self._tidy)
-                Jw[:, i] = [S[2, 1], S[0, 2], S[1, 0]]
+                # ∂R/∂q_i Rᵀ is skew: ω's column i is its (2, 1), (0, 2), (1, 0) entries
+                dR = R.diff(qi)
+                Jw[:, i] = [self._tidy(dR[r, :].dot(R[c, :])) for r, c in ((2, 1), (0, 2), (1, 0))]
             D += Jw.T * (R * b.inertia * R.T) * Jw
-        out = D.applyfunc(self._tidy)
+        # D is symmetric: simplify its upper triangle
+        upper = {(i, j): self._tidy(D[i, j]) for i in range(n) for j in range(i, n)}
+        out = sp.Matrix(n, n, lambda i, j: upper[min(i, j), max(i, j)])
         if any(e.has(sp.zoo, sp.oo, -sp.oo, sp.nan, sp.I) for e in out):
             raise ModelError(
                 "the mass matrix is not finite and real: check the bodies' expressions"
@@ -391,12 +395,15 @@ class Lagrangian:
     def _c(self) -> sp.ImmutableDenseNDimArray:
         n, q, D = self.n, self.coordinates, self._mass
         dD = [D.diff(qk) for qk in q]  # dD[k][i, j] = ∂d_ij/∂q_k
-        c = [
-            [
-                [self._tidy((dD[i][k, j] + dD[j][k, i] - dD[k][i, j]) / 2) for k in range(n)]
-                for j in range(n)
-            ]
+        # c_ijk = c_jik: simplify i ≤ j only
+        half = {
+            (i, j, k): self._tidy((dD[i][k, j] + dD[j][k, i] - dD[k][i, j]) / 2)
             for i in range(n)
+            for j in range(i, n)
+            for k in range(n)
+        }
+        c = [
+            [[half[min(i, j), max(i, j), k] for k in range(n)] for j in range(n)] for i in range(n)
         ]
         return sp.ImmutableDenseNDimArray(c)
 
