@@ -19,7 +19,9 @@ q1, q2, q3, q4, q5, q6 = sp.symbols("q1:7", real=True)
 l1, l2 = sp.symbols("l1 l2", real=True)
 c, s = sp.cos, sp.sin
 
-ZOO = rk.models.available()
+ZOO = [
+    m for m in rk.models.available() if isinstance(rk.models.load(m), rk.Robot)
+]  # arms, not mechanisms
 
 
 def same(a, b):
@@ -329,7 +331,6 @@ def test_exact_numbers():
     assert float(exact(math.sqrt(2) * 1e-7)) == math.sqrt(2) * 1e-7
     with pytest.raises(ValueError):
         exact(math.nan)
-    assert set(exact_mod.FUNCTIONS) == set(expr.FUNCTIONS)
     tree = expr.parse("sqrt(2)/2 + radians(90) + degrees(pi) + cos(0) + tan(0)")
     assert exact_mod.from_ast(tree) == sp.sqrt(2) / 2 + sp.pi / 2 + 180 + 1
 

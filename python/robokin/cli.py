@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from . import expr, models
-from .errors import Error
+from .errors import Error, ModelError
 from .report import fmt_number, format_matrix
 from .robot import Robot
 from .table import rpy_matrix
@@ -37,7 +37,13 @@ def _load(spec: str, params: dict[str, float]) -> Robot:
     p = Path(spec)
     if p.suffix.lower() in (".dh", ".toml", ".txt", ".md") or p.is_file() or "/" in spec:
         return Robot.load(p, **params)
-    return models.load(spec, **params)
+    model = models.load(spec, **params)
+    if not isinstance(model, Robot):
+        raise ModelError(
+            f"'{spec}' is a mechanism (bodies and their dynamics), not an arm these commands "
+            "take; use it from Python: rk.models.load(name).symbolic()"
+        )
+    return model
 
 
 def _params(items: Sequence[str]) -> dict[str, float]:
@@ -288,15 +294,14 @@ def cmd_models(args: argparse.Namespace) -> int:
     rows = []
     for name in models.available():
         r = models.load(name)
-        rows.append(
-            {"name": name, "n": r.n, "joints": r.joint_types, "description": r.description or ""}
-        )
+        joints = r.joint_types if isinstance(r, Robot) else "mechanism"
+        rows.append({"name": name, "n": r.n, "joints": joints, "description": r.description or ""})
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         width = max(len(r["name"]) for r in rows)
         for r in rows:
-            print(f"{r['name']:<{width}}  {r['n']:>2}  {r['joints']:<8} {r['description']}")
+            print(f"{r['name']:<{width}}  {r['n']:>2}  {r['joints']:<9} {r['description']}")
     return 0
 
 

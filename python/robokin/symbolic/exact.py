@@ -9,24 +9,15 @@ from __future__ import annotations
 
 import ast
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import sympy as sp
 
+from ..expr import to_sympy
 from .symbols import parameter
 
 __all__ = ["exact", "exact_matrix", "from_ast", "rotation_about", "rotation_rpy", "transform"]
-
-#: The exact twin of each function ``robokin.expr`` evaluates (a test keeps the two in step).
-FUNCTIONS: dict[str, Callable[[sp.Expr], sp.Expr]] = {
-    "sqrt": sp.sqrt,
-    "sin": sp.sin,
-    "cos": sp.cos,
-    "tan": sp.tan,
-    "radians": lambda x: x * sp.pi / 180,
-    "degrees": lambda x: x * 180 / sp.pi,
-}
 
 #: A float's shortest repr with at most this many significant digits is taken as the decimal
 #: the user wrote; longer ones come from arithmetic (π/2, 1/3) and are recognised instead.
@@ -63,37 +54,11 @@ def exact_matrix(m: np.ndarray) -> sp.ImmutableMatrix:
 
 
 def from_ast(tree: ast.expr, names: Mapping[str, sp.Expr] | None = None) -> sp.Expr:
-    """The sympy expression of a tree parsed by ``robokin.expr.parse``: numbers exact, ``pi``
-    as π, other names as :func:`parameter` symbols unless ``names`` maps them."""
+    """The sympy expression of a tree parsed by ``robokin.expr.parse`` (through
+    ``robokin.expr.to_sympy``, which refuses what could run away): numbers :func:`exact`,
+    ``pi`` as π, other names as :func:`parameter` symbols unless ``names`` maps them."""
     names = names or {}
-
-    def conv(node: ast.expr) -> sp.Expr:
-        if isinstance(node, ast.Constant):
-            return exact(node.value)
-        if isinstance(node, ast.Name):
-            if node.id in names:
-                return names[node.id]
-            return sp.pi if node.id == "pi" else parameter(node.id)
-        if isinstance(node, ast.UnaryOp):
-            v = conv(node.operand)
-            return -v if isinstance(node.op, ast.USub) else v
-        if isinstance(node, ast.BinOp):
-            a, b = conv(node.left), conv(node.right)
-            op = type(node.op)
-            if op is ast.Add:
-                return a + b
-            if op is ast.Sub:
-                return a - b
-            if op is ast.Mult:
-                return a * b
-            if op is ast.Div:
-                return a / b
-            return a**b
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-            return FUNCTIONS[node.func.id](conv(node.args[0]))
-        raise ValueError(f"unsupported expression {ast.unparse(node)!r}")
-
-    return sp.sympify(conv(tree))
+    return to_sympy(tree, lambda n: names[n] if n in names else parameter(n), exact)
 
 
 def rotation_about(axis: Sequence[sp.Expr], angle: sp.Expr) -> sp.Matrix:
