@@ -178,6 +178,7 @@ class SymbolicRobot:
         self.values: dict[sp.Symbol, sp.Expr] = dict(values or {})
         self._numeric = numeric
         self._table: DHTable | None = None
+        self._lagrangian: Any = None
         self._jacobians: dict[str, sp.ImmutableMatrix] = {}
 
     # ------------------------------------------------------------------------- building
@@ -458,6 +459,44 @@ class SymbolicRobot:
         from .singular import analyse
 
         return analyse(self, self._rows(task))
+
+    # ------------------------------------------------------------------------- dynamics
+
+    def lagrangian(self, inertia: str = "symbols", gravity: Any = None) -> Any:
+        """The Euler–Lagrange dynamics of the arm, a :class:`~robokin.symbolic.Lagrangian`
+        whose bodies are the links posed by :meth:`fk_all`. ``inertia="symbols"``: the
+        textbook's symbols (planar arms ``m_i lc_i I_i``, others ``m_i``, ``cx_i cy_i cz_i``
+        and ``Ixx_i … Izz_i``); ``"model"``: the arm's own inertial data, exact. ``gravity``
+        is the acceleration vector, ``(0, 0, −g)`` by default (a planar arm in the vertical
+        x–y plane takes ``(0, -g, 0)``). The default one is cached."""
+        from .dynamics import serial_lagrangian
+
+        if inertia == "symbols" and gravity is None:
+            if self._lagrangian is None:
+                self._lagrangian = serial_lagrangian(self)
+            return self._lagrangian
+        return serial_lagrangian(self, inertia, gravity)
+
+    def mass_matrix(self) -> sp.ImmutableMatrix:
+        """D(q) with symbolic inertial parameters; planar 2R: ``d11 = m1 lc1² + m2 (l1² +
+        lc2² + 2 l1 lc2 c2) + I1 + I2`` … (see :meth:`lagrangian` for other choices)."""
+        return self.lagrangian().mass_matrix()
+
+    def christoffel(self) -> Any:
+        """``c[i, j, k] = ½(∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)``, an n × n × n array."""
+        return self.lagrangian().christoffel()
+
+    def coriolis_matrix(self) -> sp.ImmutableMatrix:
+        """``C_kj = Σ_i c_ijk q̇_i``, so that Ḋ − 2C is skew-symmetric."""
+        return self.lagrangian().coriolis_matrix()
+
+    def gravity_vector(self) -> sp.ImmutableMatrix:
+        """``g(q) = ∂V/∂q`` under gravity (0, 0, −g)."""
+        return self.lagrangian().gravity_vector()
+
+    def equations_of_motion(self) -> list[sp.Eq]:
+        """``τ_k = Σ_j d_kj q̈_j + Σ_ij c_ijk q̇_i q̇_j + g_k``, one equation per joint."""
+        return self.lagrangian().equations_of_motion()
 
     # ------------------------------------------------------------------------- values
 

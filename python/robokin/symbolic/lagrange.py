@@ -179,7 +179,9 @@ def _fourier(e: sp.Expr, coords: Sequence[sp.Symbol]) -> Fourier:
         lin = _linear(e.args[0], coords)
         if lin is not None:
             k, c0 = lin
-            up, down = sp.cos(c0) + sp.I * sp.sin(c0), sp.cos(c0) - sp.I * sp.sin(c0)
+            # exp(±i c0) multiply into exp(0) = 1 by themselves; cos c0 ± i sin c0 would
+            # leave cos² c0 + sin² c0 (and i) behind for a constant angle such as 3/10.
+            up, down = sp.exp(sp.I * c0), sp.exp(-sp.I * c0)
             minus = tuple(-x for x in k)
             if isinstance(e, sp.cos):
                 return {k: up / 2, minus: down / 2}
@@ -195,6 +197,19 @@ def _times(a: Fourier, b: Fourier) -> Fourier:
     return {k: sp.expand(sp.Add(*v)) for k, v in out.items()}
 
 
+def _orthonormal(R: sp.MatrixBase) -> bool:
+    """RᵀR = I, tested at random values of every symbol in R: an identity in them holds at
+    random points, and a failure shows there (constant angles such as cos(3/10) need no
+    simplification this way)."""
+    rng = np.random.default_rng(0)
+    free = sorted(R.free_symbols, key=sp.default_sort_key)
+    f = sp.lambdify(free, R.T * R - sp.eye(3), "numpy")
+    return all(
+        np.abs(np.asarray(f(*rng.uniform(-2, 2, len(free))), dtype=float)).max() < 1e-9
+        for _ in range(3)
+    )
+
+
 def _by_trig(e: sp.Expr, coords: Sequence[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     """``e`` as ``{1 or cos(k·q) or sin(k·q): coefficient}``: products and powers of sines
     and cosines of the coordinates turned into sums (exactly, through exp(i k·q))."""
@@ -207,13 +222,23 @@ def _by_trig(e: sp.Expr, coords: Sequence[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
     for k in sorted(halves, key=lambda k: [float(x) for x in k]):
         a = series.get(k, sp.S.Zero)
         if not any(k):
-            out[sp.S.One] = sp.expand(a)
+            out[sp.S.One] = _real(a)
             continue
         b = series.get(tuple(-x for x in k), sp.S.Zero)
         arg = sp.Add(*(x * q for x, q in zip(k, coords, strict=True)))
-        out[sp.cos(arg)] = sp.expand(a + b)
-        out[sp.sin(arg)] = sp.expand(sp.I * (a - b))
+        out[sp.cos(arg)] = _real(a + b)
+        out[sp.sin(arg)] = _real(sp.I * (a - b))
     return {t: v for t, v in out.items() if v != 0}
+
+
+def _real(e: sp.Expr) -> sp.Expr:
+    """A coefficient back in sines and cosines of its constant angles. The coefficients of a
+    real function's cos/sin series are real, so an imaginary part left over is zero, only
+    not seen as such (it would take sin² c + cos² c = 1 of a constant angle c): dropped."""
+    e = sp.expand(e)
+    if e.has(sp.exp):
+        e = sp.expand(e.rewrite(sp.cos))
+    return sp.expand(sp.re(e)) if e.has(sp.I) else e
 
 
 def tidy(e: sp.Expr, coordinates: Sequence[sp.Symbol], group: Sequence[sp.Symbol] = ()) -> sp.Expr:
@@ -351,8 +376,7 @@ class Lagrangian:
             if b.rotation is None or b.inertia is None or b.inertia.is_zero_matrix:
                 continue
             R = self.to_coordinates(b.rotation)
-            RtR = R.T * R - sp.eye(3)  # symmetric: its upper triangle
-            if any(self._tidy(RtR[i, j]) != 0 for i in range(3) for j in range(i, 3)):
+            if not _orthonormal(R):
                 raise ModelError(f"body {b.name}: rotation is not orthonormal (RᵀR ≠ I)")
             Jw = sp.zeros(3, n)
             for i, qi in enumerate(self.coordinates):
