@@ -6,6 +6,7 @@
 //! parallel.
 
 pub mod batch;
+pub mod ik;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;

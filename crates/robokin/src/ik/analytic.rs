@@ -1,0 +1,931 @@
+//! Analytic inverse kinematics: every solution of `fk(q) = T` for the arm families with a
+//! closed form, found from the chain's geometry (which axes are parallel, which intersect),
+//! never from a model's name.
+//!
+//! The chain is read in product-of-exponentials form: at `q = 0` each joint has a unit axis
+//! `h_i` and a point `p_i` on it (base coordinates), and `fk(q) = e_1(q_1) ⋯ e_n(q_n) M` with
+//! `e_i` the rotation about (translation along) that line and `M = fk(0)`. A target `T` gives
+//! `G = T M⁻¹ = e_1 ⋯ e_n`; each family splits `G` into the canonical subproblems of
+//! [`super::subproblems`] (Elias & Wen, IK-Geo):
+//!
+//! - **Cartesian** (only prismatic joints, at most three independent directions): a linear
+//!   least-squares solve.
+//! - **Planar / SCARA** (two or three revolute axes, all parallel, and at most one prismatic joint
+//!   along them): the prismatic joint from the height, the summed angle from the orientation
+//!   (SP1), the first two angles from a point on the last axis (SP3, SP1).
+//! - **Spherical wrist** (six joints, the last three revolute axes through one point `c`): `G c`
+//!   depends on the first three joints only; these come from SP3 + SP2 (axes 1, 2 intersect),
+//!   a line–sphere intersection + SP2 (joint 3 prismatic), SP4 + SP3 + SP1 (axes 2, 3 or axes
+//!   1, 2 parallel); the wrist from SP4 (q5) and SP1 (q4, q6). Up to 8 solutions.
+//! - **Three parallel axes** (six revolute joints, axes 2, 3, 4 parallel, axes 5, 6
+//!   intersecting, the UR family): q1 and q5 from SP4 each (the components along the parallel
+//!   axes are invariant), q6 and the summed angle from SP1, q2, q3 from SP3, SP1. Up to 8.
+//!
+//! Arms with fewer than six joints are solved on the directions they control (planar 2R: the
+//! position in the plane); [`Solutions::off_task`] says when `T` differs from every solution's
+//! pose in the other directions.
+//!
+//! Geometry tolerances are relative: two unit axes are parallel when `‖h_i × h_j‖ ≤ 1e-9`,
+//! two lines intersect when their distance is at most `1e-9 L`, `L` the largest distance of
+//! an axis point or the tool from the base origin (1 if all are 0).
+
+use super::subproblems::{
+    mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, sp1, sp2, sp3, sp4, Angles, Mat3,
+};
+use crate::kinematics::fk;
+use crate::model::{Chain, JointKind, ModelError};
+use crate::spatial::{add, cross, dot, norm, scale, sub, Transform, Vec3};
+use std::f64::consts::{PI, TAU};
+
+/// The most joints an analytic family has.
+pub const MAX_JOINTS: usize = 6;
+/// The most solutions of any family (6R arms: 8).
+pub const MAX_SOLUTIONS: usize = 8;
+
+/// `‖h_i × h_j‖` at or below this: parallel axes.
+pub const PARALLEL_TOL: f64 = 1e-9;
+/// Line distance at or below this times the arm's length scale: intersecting axes.
+pub const INTERSECT_TOL: f64 = 1e-9;
+/// A reduced arm's pose residual at or below this (times the length scale for positions,
+/// radians for orientations) counts as reproduced.
+pub const RESIDUAL_TOL: f64 = 1e-9;
+/// Solutions closer than this in every joint (radians, or times the length scale) are one.
+pub const DUPLICATE_TOL: f64 = 1e-8;
+
+/// A joint motion that does not change the pose at a singular solution; the returned
+/// solution is one representative (the free angle 0, or the nearest value within the limits).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Free {
+    /// Joint `i` (0-based) does not move the tool.
+    Joint(u8),
+    /// Only `q_i + q_j` is fixed (wrist axes `i` and `j` aligned).
+    Sum(u8, u8),
+    /// Only `q_i − q_j` is fixed (the axes aligned but opposite).
+    Difference(u8, u8),
+    /// The joints of this bit mask move together in a one-parameter self-motion (the UR
+    /// wrist axis 6 parallel to axes 2, 3, 4); the solution has the last of them at 0.
+    Coupled(u8),
+}
+
+/// One solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution {
+    pub q: [f64; MAX_JOINTS],
+    /// `false`: the least-squares nearest, not an exact solution (the pose is out of reach).
+    pub exact: bool,
+    /// Free joint motions at a singular pose (at most two: shoulder and wrist).
+    pub free: [Option<Free>; 2],
+}
+
+/// The solutions of one pose.
+#[derive(Clone, Copy, Debug)]
+pub struct Solutions {
+    pub sol: [Solution; MAX_SOLUTIONS],
+    pub count: usize,
+    /// Arms with fewer than six joints: the target differs from the solutions' pose in the
+    /// directions the arm does not control.
+    pub off_task: bool,
+}
+
+impl Default for Solutions {
+    fn default() -> Self {
+        Solutions {
+            sol: [Solution {
+                q: [0.0; MAX_JOINTS],
+                exact: false,
+                free: [None; 2],
+            }; MAX_SOLUTIONS],
+            count: 0,
+            off_task: false,
+        }
+    }
+}
+
+impl Solutions {
+    pub fn as_slice(&self) -> &[Solution] {
+        &self.sol[..self.count]
+    }
+}
+
+/// How the first three joints of a spherical-wrist arm place the wrist centre.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Position {
+    /// Axes 1 and 2 intersect, joint 3 revolute (PUMA-like): SP3 then SP2.
+    Intersecting12,
+    /// Axes 1 and 2 intersect, joint 3 prismatic (the Stanford arm): a line–sphere
+    /// intersection then SP2.
+    Intersecting12Prismatic,
+    /// Axes 2 and 3 parallel: SP4, SP3, SP1.
+    Parallel23,
+    /// Axes 1 and 2 parallel: SP4, SP3, SP1.
+    Parallel12,
+}
+
+/// The closed-form families.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    Cartesian,
+    /// Parallel revolute axes; with a prismatic joint along them it is a SCARA.
+    Planar {
+        prismatic: bool,
+    },
+    SphericalWrist(Position),
+    ThreeParallel,
+}
+
+impl Family {
+    /// A readable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Cartesian => "cartesian",
+            Family::Planar { prismatic: false } => "planar",
+            Family::Planar { prismatic: true } => "scara",
+            Family::SphericalWrist(Position::Intersecting12) => {
+                "spherical wrist, axes 1 and 2 intersect"
+            }
+            Family::SphericalWrist(Position::Intersecting12Prismatic) => {
+                "spherical wrist, axes 1 and 2 intersect, joint 3 prismatic"
+            }
+            Family::SphericalWrist(Position::Parallel23) => {
+                "spherical wrist, axes 2 and 3 parallel"
+            }
+            Family::SphericalWrist(Position::Parallel12) => {
+                "spherical wrist, axes 1 and 2 parallel"
+            }
+            Family::ThreeParallel => "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
+        }
+    }
+}
+
+/// Options of a solve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Drop solutions outside the joint limits (revolute angles are first shifted by ±2π into
+    /// them where that helps).
+    pub limits: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { limits: true }
+    }
+}
+
+/// A chain's analytic solver: its geometry read once, then [`Analytic::solve`] per pose,
+/// which allocates nothing.
+#[derive(Clone, Debug)]
+pub struct Analytic<'a> {
+    chain: &'a Chain,
+    family: Family,
+    n: usize,
+    revolute: [bool; MAX_JOINTS],
+    h: [Vec3; MAX_JOINTS],
+    p: [Vec3; MAX_JOINTS],
+    /// A unit vector normal to each axis (for SP1 on rotations).
+    normal: [Vec3; MAX_JOINTS],
+    limits: [Option<(f64, f64)>; MAX_JOINTS],
+    m: Transform,
+    m_inv: Transform,
+    /// The wrist centre, or the intersection of axes 5 and 6 (three parallel axes).
+    c: Vec3,
+    /// The intersection of axes 1 and 2 (spherical wrist positions that use it).
+    o12: Vec3,
+    /// Planar: the revolute joints in order, how many, and the prismatic joint.
+    rev: [usize; 3],
+    nrev: usize,
+    prismatic: Option<usize>,
+    /// Cartesian: an orthonormal basis of the joint directions.
+    basis: [Vec3; 3],
+    length: f64,
+}
+
+fn parallel(a: Vec3, b: Vec3) -> bool {
+    norm(cross(a, b)) <= PARALLEL_TOL
+}
+
+/// The point where two lines `(p, h)` meet, if they do (to `tol`).
+fn intersection(pa: Vec3, ha: Vec3, pb: Vec3, hb: Vec3, tol: f64) -> Option<Vec3> {
+    let nn = cross(ha, hb);
+    let s = norm(nn);
+    if s <= PARALLEL_TOL {
+        // Coincident lines have no single meeting point either.
+        return None;
+    }
+    let w = sub(pb, pa);
+    if dot(w, nn).abs() / s > tol {
+        return None;
+    }
+    // pa + t ha closest to line b: t = ((w × hb) · nn) / |nn|².
+    let t = dot(cross(w, hb), nn) / (s * s);
+    Some(add(pa, scale(ha, t)))
+}
+
+fn distance_to_line(x: Vec3, p: Vec3, h: Vec3) -> f64 {
+    norm(cross(sub(x, p), h))
+}
+
+fn unit_normal(h: Vec3) -> Vec3 {
+    // The axis least aligned with h, crossed with it.
+    let a = h.map(f64::abs);
+    let e = if a[0] <= a[1] && a[0] <= a[2] {
+        [1.0, 0.0, 0.0]
+    } else if a[1] <= a[2] {
+        [0.0, 1.0, 0.0]
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    let v = cross(h, e);
+    scale(v, 1.0 / norm(v))
+}
+
+fn apply(t: &Transform, x: Vec3) -> Vec3 {
+    add(t.rotate(x), t.p)
+}
+
+/// Angle to (−π, π].
+fn wrap(x: f64) -> f64 {
+    let r = x.rem_euclid(TAU);
+    if r > PI {
+        r - TAU
+    } else {
+        r
+    }
+}
+
+/// The rotation vector (axis × angle) of a rotation matrix.
+fn rotation_vector(e: &Mat3) -> Vec3 {
+    let vee = [
+        0.5 * (e[2][1] - e[1][2]),
+        0.5 * (e[0][2] - e[2][0]),
+        0.5 * (e[1][0] - e[0][1]),
+    ];
+    let s = norm(vee);
+    let c = 0.5 * (e[0][0] + e[1][1] + e[2][2] - 1.0);
+    let angle = s.atan2(c);
+    if c > 0.0 || s > 1e-6 {
+        return if s == 0.0 {
+            [0.0; 3]
+        } else {
+            scale(vee, angle / s)
+        };
+    }
+    // Near a half turn: (E + Eᵀ)/2 − cos θ I = (1 − cos θ) a aᵀ; its largest column gives a.
+    let j = (0..3)
+        .max_by(|&i, &k| e[i][i].total_cmp(&e[k][k]))
+        .unwrap_or(0);
+    let col: Vec3 =
+        std::array::from_fn(|i| 0.5 * (e[i][j] + e[j][i]) - if i == j { c } else { 0.0 });
+    scale(col, angle / norm(col))
+}
+
+/// The joint values being built, with their flags.
+#[derive(Clone, Copy)]
+struct Partial {
+    q: [f64; MAX_JOINTS],
+    exact: bool,
+    free: [Option<Free>; 2],
+}
+
+impl Partial {
+    fn new() -> Partial {
+        Partial {
+            q: [0.0; MAX_JOINTS],
+            exact: true,
+            free: [None; 2],
+        }
+    }
+
+    fn with_free(mut self, f: Free) -> Partial {
+        if self.free[0].is_none() {
+            self.free[0] = Some(f);
+        } else if self.free[1].is_none() && self.free[0] != Some(f) {
+            self.free[1] = Some(f);
+        }
+        self
+    }
+}
+
+impl<'a> Analytic<'a> {
+    /// Reads the chain's geometry and finds its family; a [`ModelError`] for an arm without
+    /// a closed form here.
+    pub fn new(chain: &'a Chain) -> Result<Analytic<'a>, ModelError> {
+        let n = chain.n();
+        let none = |why: String| {
+            ModelError(format!(
+                "no analytic inverse kinematics for this {n}-joint {} arm: {why}; \
+                 use the numeric solver robot.ik",
+                chain.joint_types()
+            ))
+        };
+        if n == 0 || n > MAX_JOINTS {
+            return Err(none(format!(
+                "analytic families have 1 to {MAX_JOINTS} joints"
+            )));
+        }
+        let mut s = Analytic {
+            chain,
+            family: Family::Cartesian,
+            n,
+            revolute: [false; MAX_JOINTS],
+            h: [[0.0; 3]; MAX_JOINTS],
+            p: [[0.0; 3]; MAX_JOINTS],
+            normal: [[0.0; 3]; MAX_JOINTS],
+            limits: [None; MAX_JOINTS],
+            m: Transform::IDENTITY,
+            m_inv: Transform::IDENTITY,
+            c: [0.0; 3],
+            o12: [0.0; 3],
+            rev: [0; 3],
+            nrev: 0,
+            prismatic: None,
+            basis: [[0.0; 3]; 3],
+            length: 0.0,
+        };
+        let mut t = *chain.base();
+        for i in 0..n {
+            t = chain.moved(i, &t, 0.0);
+            s.h[i] = t.z_axis();
+            s.p[i] = t.p;
+            s.normal[i] = unit_normal(s.h[i]);
+            s.revolute[i] = chain.joints()[i].kind == JointKind::Revolute;
+            s.limits[i] = chain.joints()[i].limits;
+        }
+        s.m = t.compose(chain.last_step());
+        s.m_inv = s.m.inverse();
+        s.length = s.p[..n]
+            .iter()
+            .chain(std::iter::once(&s.m.p))
+            .map(|&x| norm(x))
+            .fold(0.0, f64::max);
+        if s.length == 0.0 {
+            s.length = 1.0;
+        }
+        s.family = s.classify().map_err(none)?;
+        Ok(s)
+    }
+
+    fn classify(&mut self) -> Result<Family, String> {
+        let n = self.n;
+        let tol = INTERSECT_TOL * self.length;
+        let nrev = self.revolute[..n].iter().filter(|&&r| r).count();
+        if nrev == 0 {
+            if n > 3 {
+                return Err("more than three prismatic joints".into());
+            }
+            // Gram–Schmidt: the directions must be independent.
+            for i in 0..n {
+                let mut v = self.h[i];
+                for b in &self.basis[..i] {
+                    v = sub(v, scale(*b, dot(*b, v)));
+                }
+                let len = norm(v);
+                if len <= PARALLEL_TOL {
+                    return Err("prismatic joint directions are dependent".into());
+                }
+                self.basis[i] = scale(v, 1.0 / len);
+            }
+            return Ok(Family::Cartesian);
+        }
+        if n <= 4 {
+            let first = (0..n).find(|&i| self.revolute[i]).unwrap_or(0);
+            let h = self.h[first];
+            let all_parallel = (0..n).all(|i| parallel(self.h[i], h));
+            if all_parallel && (2..=3).contains(&nrev) && n - nrev <= 1 {
+                let mut k = 0;
+                for i in 0..n {
+                    if self.revolute[i] {
+                        self.rev[k] = i;
+                        k += 1;
+                    } else {
+                        self.prismatic = Some(i);
+                    }
+                }
+                self.nrev = nrev;
+                return Ok(Family::Planar {
+                    prismatic: self.prismatic.is_some(),
+                });
+            }
+            return Err("its joints are not a planar, SCARA or Cartesian arm".into());
+        }
+        if n != 6 {
+            return Err("analytic 6-joint families only; a 5-joint arm has none here".into());
+        }
+        let h = self.h;
+        let p = self.p;
+        let wrist_revolute = self.revolute[3] && self.revolute[4] && self.revolute[5];
+        let axes_distinct = !parallel(h[3], h[4]) && !parallel(h[4], h[5]);
+        if wrist_revolute && axes_distinct {
+            if let Some(c) = intersection(p[3], h[3], p[4], h[4], tol) {
+                if distance_to_line(c, p[5], h[5]) <= tol {
+                    self.c = c;
+                    return self.spherical_position(tol).map(Family::SphericalWrist);
+                }
+            }
+        }
+        if self.revolute[..6].iter().all(|&r| r)
+            && parallel(h[1], h[2])
+            && parallel(h[1], h[3])
+            && !parallel(h[0], h[1])
+            && !parallel(h[1], h[4])
+            && !parallel(h[4], h[5])
+        {
+            if let Some(c) = intersection(p[4], h[4], p[5], h[5], tol) {
+                self.c = c;
+                return Ok(Family::ThreeParallel);
+            }
+            return Err(
+                "axes 2, 3, 4 are parallel but axes 5 and 6 do not intersect \
+                        (the general case needs subproblem 6, not implemented)"
+                    .into(),
+            );
+        }
+        Err(
+            "neither a spherical wrist (axes 4, 5, 6 through one point) nor three parallel \
+             axes 2, 3, 4 with axes 5, 6 intersecting"
+                .into(),
+        )
+    }
+
+    fn spherical_position(&mut self, tol: f64) -> Result<Position, String> {
+        let (h, p) = (self.h, self.p);
+        if !self.revolute[0] || !self.revolute[1] {
+            return Err("spherical wrist, but joints 1 and 2 are not both revolute".into());
+        }
+        if let Some(o) = intersection(p[0], h[0], p[1], h[1], tol) {
+            self.o12 = o;
+            return Ok(if self.revolute[2] {
+                Position::Intersecting12
+            } else {
+                Position::Intersecting12Prismatic
+            });
+        }
+        if self.revolute[2] && parallel(h[1], h[2]) && !parallel(h[0], h[1]) {
+            return Ok(Position::Parallel23);
+        }
+        if self.revolute[2] && parallel(h[0], h[1]) && !parallel(h[1], h[2]) {
+            return Ok(Position::Parallel12);
+        }
+        Err(
+            "spherical wrist, but the first three axes have neither axes 1, 2 intersecting \
+             nor two consecutive parallel axes (the general case needs subproblem 5, not \
+             implemented)"
+                .into(),
+        )
+    }
+
+    pub fn family(&self) -> Family {
+        self.family
+    }
+
+    /// The most solutions a pose can have in this family.
+    pub fn max_solutions(&self) -> usize {
+        match self.family {
+            Family::Cartesian => 1,
+            Family::Planar { .. } => 2,
+            Family::SphericalWrist(_) | Family::ThreeParallel => 8,
+        }
+    }
+
+    /// The representative value of a free joint: 0, or the nearest value within its limits.
+    fn rep(&self, i: usize, opts: Options) -> f64 {
+        match self.limits[i] {
+            Some((lo, hi)) if opts.limits => 0.0f64.clamp(lo, hi),
+            _ => 0.0,
+        }
+    }
+
+    /// A subproblem's angle `j`, or the representative when it is free.
+    fn pick(&self, a: &Angles, j: usize, joint: usize, opts: Options, part: &mut Partial) -> f64 {
+        part.exact &= a.exact;
+        if a.free {
+            *part = part.with_free(Free::Joint(joint as u8));
+            self.rep(joint, opts)
+        } else {
+            a.theta[j]
+        }
+    }
+
+    /// Every solution of `fk(q) = t`, into `out`.
+    pub fn solve(&self, t: &Transform, opts: Options, out: &mut Solutions) {
+        out.count = 0;
+        out.off_task = false;
+        let g = t.compose(&self.m_inv);
+        let mut acc = Acc {
+            s: self,
+            opts,
+            out,
+            target: t,
+            best_off: 0.0,
+        };
+        match self.family {
+            Family::Cartesian => {
+                acc.best_off = f64::INFINITY;
+                self.cartesian(t, &mut acc);
+            }
+            Family::Planar { .. } => {
+                acc.best_off = f64::INFINITY;
+                self.planar(t, &g, &mut acc);
+            }
+            Family::SphericalWrist(pos) => self.spherical(&g, pos, &mut acc),
+            Family::ThreeParallel => self.three_parallel(&g, &mut acc),
+        }
+        // Off the task when no solution reproduces the other directions.
+        let best_off = acc.best_off;
+        out.off_task = best_off > RESIDUAL_TOL;
+        // Branches without a real solution give least-squares candidates: they are answers
+        // only when nothing is exact.
+        if out.sol[..out.count].iter().any(|s| s.exact) {
+            let mut k = 0;
+            for i in 0..out.count {
+                if out.sol[i].exact {
+                    out.sol[k] = out.sol[i];
+                    k += 1;
+                }
+            }
+            out.count = k;
+        }
+    }
+
+    fn cartesian(&self, t: &Transform, acc: &mut Acc<'_, '_>) {
+        let n = self.n;
+        let b = sub(t.p, self.m.p);
+        // Least squares A q = b, A = [h_1 … h_n]: the normal equations (Gram matrix, padded to
+        // 3 × 3 with the identity) by Cramer's rule.
+        let gram: Mat3 = std::array::from_fn(|i| {
+            std::array::from_fn(|j| match (i < n, j < n) {
+                (true, true) => dot(self.h[i], self.h[j]),
+                _ => f64::from(u8::from(i == j)),
+            })
+        });
+        let rhs: Vec3 = std::array::from_fn(|i| if i < n { dot(self.h[i], b) } else { 0.0 });
+        let det = |m: &Mat3| dot(m[0], cross(m[1], m[2]));
+        let full = det(&gram);
+        let mut part = Partial::new();
+        for (i, qi) in part.q.iter_mut().enumerate().take(n) {
+            // Column i replaced by the right-hand side (the Gram matrix is symmetric: rows).
+            let mut m = gram;
+            m[i] = rhs;
+            *qi = det(&m) / full;
+        }
+        acc.push_reduced(part);
+    }
+
+    /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b`, SP1 for `q_a`.
+    fn two_parallel(
+        &self,
+        a: usize,
+        b: usize,
+        x: Vec3,
+        z: Vec3,
+        opts: Options,
+        part: Partial,
+    ) -> ([Partial; 2], usize) {
+        let mut out = [part; 2];
+        let (pa, pb, ha, hb) = (self.p[a], self.p[b], self.h[a], self.h[b]);
+        let sb = sp3(hb, sub(x, pb), sub(pa, pb), norm(sub(z, pa)));
+        for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
+            let mut s = part;
+            let qb = self.pick(&sb, j, b, opts, &mut s);
+            let w = add(mat_vec(&rot(hb, qb), sub(x, pb)), pb);
+            let sa = sp1(ha, sub(w, pa), sub(z, pa));
+            let one = Angles {
+                theta: [sa.theta; 2],
+                count: 1,
+                exact: sa.exact,
+                free: sa.free,
+            };
+            let qa = self.pick(&one, 0, a, opts, &mut s);
+            s.q[a] = qa;
+            s.q[b] = qb;
+            *slot = s;
+        }
+        (out, sb.count)
+    }
+
+    fn planar(&self, t: &Transform, g: &Transform, acc: &mut Acc<'_, '_>) {
+        let opts = acc.opts;
+        let [r0, r1, r2] = self.rev;
+        let h = self.h[r0];
+        let o = self.m.p;
+        let mut part = Partial::new();
+        let mut y = t.p;
+        if let Some(ip) = self.prismatic {
+            let qp = dot(h, sub(y, o)) / dot(h, self.h[ip]);
+            part.q[ip] = qp;
+            y = sub(y, scale(self.h[ip], qp));
+        }
+        let sign = |i: usize| dot(self.h[i], h).signum();
+        // The point to place with the first two joints, in the plane of that point at q = 0.
+        let (x, mut z, theta) = if self.nrev == 3 {
+            let v = self.normal[r0];
+            let th = sp1(h, v, mat_vec(&g.r, v)).theta;
+            let z = sub(y, mat_vec(&rot(h, th), sub(o, self.p[r2])));
+            (self.p[r2], z, th)
+        } else {
+            (o, y, 0.0)
+        };
+        z = sub(z, scale(h, dot(h, sub(z, x))));
+        let (mut two, k) = self.two_parallel(r0, r1, x, z, opts, part);
+        for s in two.iter_mut().take(k) {
+            if self.nrev == 3 {
+                let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];
+                s.q[r2] = sign(r2) * rest;
+            }
+            acc.push_reduced(*s);
+        }
+    }
+
+    fn spherical(&self, g: &Transform, pos: Position, acc: &mut Acc<'_, '_>) {
+        let opts = acc.opts;
+        let (h, p, c) = (self.h, self.p, self.c);
+        let y = apply(g, c);
+        let mut first = [Partial::new(); 4];
+        let mut count = 0;
+        match pos {
+            Position::Intersecting12 | Position::Intersecting12Prismatic => {
+                let o = self.o12;
+                let dist = norm(sub(y, o));
+                // The wrist centre after joint 3, relative to o: at the distance of the target.
+                let mut third = [(Partial::new(), [0.0; 3]); 2];
+                let k = if pos == Position::Intersecting12 {
+                    let s3 = sp3(h[2], sub(c, p[2]), sub(o, p[2]), dist);
+                    for (j, slot) in third.iter_mut().enumerate().take(s3.count) {
+                        let mut part = Partial::new();
+                        let q3 = self.pick(&s3, j, 2, opts, &mut part);
+                        part.q[2] = q3;
+                        let x = sub(add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]), o);
+                        *slot = (part, x);
+                    }
+                    s3.count
+                } else {
+                    // ‖c + t h3 − o‖ = dist: t² + 2 b t + (‖c − o‖² − dist²) = 0.
+                    let co = sub(c, o);
+                    let b = dot(h[2], co);
+                    let disc = b * b - (dot(co, co) - dist * dist);
+                    let (roots, exact) = if disc >= 0.0 {
+                        let r = disc.sqrt();
+                        ([-b + r, -b - r], true)
+                    } else {
+                        ([-b, -b], -disc <= 1e-10 * self.length * self.length)
+                    };
+                    let k = if disc > 0.0 { 2 } else { 1 };
+                    for (slot, &tq) in third.iter_mut().zip(&roots).take(k) {
+                        let mut part = Partial::new();
+                        part.exact = exact;
+                        part.q[2] = tq;
+                        *slot = (part, add(co, scale(h[2], tq)));
+                    }
+                    k
+                };
+                for &(part, x) in &third[..k] {
+                    // R(h1, −q1)(y − o) = R(h2, q2) x.
+                    let s2 = sp2(h[0], sub(y, o), h[1], x);
+                    for &(a, b) in &s2.theta[..s2.count] {
+                        let mut s = part;
+                        s.exact &= s2.exact;
+                        s.q[0] = if s2.free.0 {
+                            s = s.with_free(Free::Joint(0));
+                            self.rep(0, opts)
+                        } else {
+                            -a
+                        };
+                        s.q[1] = if s2.free.1 {
+                            s = s.with_free(Free::Joint(1));
+                            self.rep(1, opts)
+                        } else {
+                            b
+                        };
+                        first[count] = s;
+                        count += 1;
+                    }
+                }
+            }
+            Position::Parallel23 => {
+                // h2 · (e1⁻¹ y) = h2 · c: SP4 for q1.
+                let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
+                for j in 0..s1.count {
+                    let mut part = Partial::new();
+                    let q1 = self.pick(&s1, j, 0, opts, &mut part);
+                    part.q[0] = q1;
+                    let z = add(mat_t_vec(&rot(h[0], q1), sub(y, p[0])), p[0]);
+                    let (two, k) = self.two_parallel(1, 2, c, z, opts, part);
+                    for s in &two[..k] {
+                        first[count] = *s;
+                        count += 1;
+                    }
+                }
+            }
+            Position::Parallel12 => {
+                // h1 · y = h1 · (e3 c): SP4 for q3.
+                let s3 = sp4(h[0], h[2], sub(c, p[2]), dot(h[0], sub(y, p[2])));
+                for j in 0..s3.count {
+                    let mut part = Partial::new();
+                    let q3 = self.pick(&s3, j, 2, opts, &mut part);
+                    part.q[2] = q3;
+                    let x = add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]);
+                    let (two, k) = self.two_parallel(0, 1, x, y, opts, part);
+                    for s in &two[..k] {
+                        first[count] = *s;
+                        count += 1;
+                    }
+                }
+            }
+        }
+        for part in &first[..count] {
+            let mut r = mat_mul(&rot(h[0], part.q[0]), &rot(h[1], part.q[1]));
+            if self.revolute[2] {
+                r = mat_mul(&r, &rot(h[2], part.q[2]));
+            }
+            self.wrist(&mat_t_mul(&r, &g.r), *part, acc);
+        }
+    }
+
+    /// `R(h4, q4) R(h5, q5) R(h6, q6) = rd`: SP4 for q5, SP1 for q4, then SP1 for q6 from
+    /// what remains (well conditioned even near the aligned wrist).
+    fn wrist(&self, rd: &Mat3, part: Partial, acc: &mut Acc<'_, '_>) {
+        let opts = acc.opts;
+        let (h4, h5, h6) = (self.h[3], self.h[4], self.h[5]);
+        let rd6 = mat_vec(rd, h6);
+        let s5 = sp4(h4, h5, h6, dot(h4, rd6));
+        for j in 0..s5.count {
+            let mut s = part;
+            let q5 = self.pick(&s5, j, 4, opts, &mut s);
+            let r5 = rot(h5, q5);
+            let w = mat_vec(&r5, h6);
+            let s4 = sp1(h4, w, rd6);
+            s.exact &= s4.exact;
+            let q4 = if s4.free {
+                s = s.with_free(if dot(w, h4) > 0.0 {
+                    Free::Sum(3, 5)
+                } else {
+                    Free::Difference(3, 5)
+                });
+                self.rep(3, opts)
+            } else {
+                s4.theta
+            };
+            let r45 = mat_mul(&rot(h4, q4), &r5);
+            let v = self.normal[5];
+            let s6 = sp1(h6, v, mat_t_vec(&r45, mat_vec(rd, v)));
+            s.exact &= s6.exact;
+            s.q[3] = q4;
+            s.q[4] = q5;
+            s.q[5] = s6.theta;
+            acc.push(s);
+        }
+    }
+
+    fn three_parallel(&self, g: &Transform, acc: &mut Acc<'_, '_>) {
+        let opts = acc.opts;
+        let (h, p, c) = (self.h, self.p, self.c);
+        let y = apply(g, c);
+        let s3 = dot(h[2], h[1]).signum();
+        let s4 = dot(h[3], h[1]).signum();
+        // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that component.
+        let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
+        for j in 0..s1.count {
+            let mut part = Partial::new();
+            let q1 = self.pick(&s1, j, 0, opts, &mut part);
+            part.q[0] = q1;
+            let r1 = rot(h[0], q1);
+            let r1h2 = mat_vec(&r1, h[1]);
+            // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
+            let s5 = sp4(h[1], h[4], h[5], dot(r1h2, mat_vec(&g.r, h[5])));
+            for j5 in 0..s5.count {
+                let mut s = part;
+                let q5 = self.pick(&s5, j5, 4, opts, &mut s);
+                let r5 = rot(h[4], q5);
+                // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
+                let s6 = sp1(h[5], mat_t_vec(&r5, h[1]), mat_t_vec(&g.r, r1h2));
+                s.exact &= s6.exact;
+                let q6 = if s6.free {
+                    s = s.with_free(Free::Coupled(0b10_1110));
+                    self.rep(5, opts)
+                } else {
+                    -s6.theta
+                };
+                // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4.
+                let w = mat_mul_t(&mat_t_mul(&r1, &g.r), &mat_mul(&r5, &rot(h[5], q6)));
+                let v = self.normal[1];
+                let st = sp1(h[1], v, mat_vec(&w, v));
+                s.exact &= st.exact;
+                let theta = st.theta;
+                // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
+                let z = sub(
+                    add(mat_t_vec(&r1, sub(y, p[0])), p[0]),
+                    mat_vec(&rot(h[1], theta), sub(c, p[3])),
+                );
+                s.q[4] = q5;
+                s.q[5] = q6;
+                let (mut two, k) = self.two_parallel(1, 2, p[3], z, opts, s);
+                for t in two.iter_mut().take(k) {
+                    t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
+                    acc.push(*t);
+                }
+            }
+        }
+    }
+
+    /// The pose error of `q` against `t`, split into the directions the (reduced) arm controls
+    /// and the others: (task, off-task), lengths divided by the length scale.
+    fn residual(&self, t: &Transform, q: &[f64]) -> (f64, f64) {
+        let f = fk(self.chain, q);
+        let dp = scale(sub(t.p, f.p), 1.0 / self.length);
+        let w = rotation_vector(&mat_mul_t(&t.r, &f.r));
+        match self.family {
+            Family::Cartesian => {
+                let inside: f64 = self.basis[..self.n]
+                    .iter()
+                    .map(|b| dot(*b, dp).powi(2))
+                    .sum::<f64>();
+                let outside = (dot(dp, dp) - inside).max(0.0).sqrt();
+                (inside.sqrt(), outside.max(norm(w)))
+            }
+            _ => {
+                let h = self.h[self.rev[0]];
+                let (dh, wh) = (dot(h, dp), dot(h, w));
+                let in_plane = norm(sub(dp, scale(h, dh)));
+                let tilt = norm(sub(w, scale(h, wh)));
+                let (mut task, mut off) = (in_plane, tilt);
+                let put = |on: bool, x: f64, task: &mut f64, off: &mut f64| {
+                    if on {
+                        *task = task.max(x.abs());
+                    } else {
+                        *off = off.max(x.abs());
+                    }
+                };
+                put(self.prismatic.is_some(), dh, &mut task, &mut off);
+                put(self.nrev == 3, wh, &mut task, &mut off);
+                (task, off)
+            }
+        }
+    }
+}
+
+/// Collects solutions: angles wrapped, limits applied, duplicates merged.
+struct Acc<'s, 'o> {
+    s: &'s Analytic<'s>,
+    opts: Options,
+    out: &'o mut Solutions,
+    target: &'o Transform,
+    /// The smallest off-task residual of a reduced arm's solutions so far.
+    best_off: f64,
+}
+
+impl Acc<'_, '_> {
+    /// A solution of a reduced arm: exact and off-task decided by its pose residual.
+    fn push_reduced(&mut self, mut part: Partial) {
+        let (task, off) = self.s.residual(self.target, &part.q[..self.s.n]);
+        part.exact = task <= RESIDUAL_TOL;
+        self.best_off = self.best_off.min(off);
+        self.push(part);
+    }
+
+    fn push(&mut self, part: Partial) {
+        let s = self.s;
+        let mut q = part.q;
+        for (i, qi) in q.iter_mut().enumerate().take(s.n) {
+            let lim = s.limits[i].filter(|_| self.opts.limits);
+            if s.revolute[i] {
+                *qi = wrap(*qi);
+                if let Some((lo, hi)) = lim {
+                    if *qi < lo {
+                        *qi += TAU;
+                    } else if *qi > hi {
+                        *qi -= TAU;
+                    }
+                }
+            }
+            if let Some((lo, hi)) = lim {
+                // Rounding at a limit is not a violation.
+                let slack = 1e-12 * (1.0 + lo.abs().max(hi.abs()));
+                if *qi < lo - slack || *qi > hi + slack {
+                    return;
+                }
+            }
+        }
+        let same = |a: &[f64; MAX_JOINTS]| {
+            (0..s.n).all(|i| {
+                let d = a[i] - q[i];
+                if s.revolute[i] {
+                    wrap(d).abs() <= DUPLICATE_TOL
+                } else {
+                    d.abs() <= DUPLICATE_TOL * s.length
+                }
+            })
+        };
+        let out = &mut *self.out;
+        if let Some(prev) = out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
+            prev.exact |= part.exact;
+            return;
+        }
+        if out.count < MAX_SOLUTIONS {
+            out.sol[out.count] = Solution {
+                q,
+                exact: part.exact,
+                free: part.free,
+            };
+            out.count += 1;
+        }
+    }
+}

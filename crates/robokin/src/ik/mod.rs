@@ -1,0 +1,4 @@
+//! Inverse kinematics.
+
+pub mod analytic;
+pub mod subproblems;

@@ -1,0 +1,408 @@
+//! The canonical subproblems of inverse kinematics, in the geometric form of Elias & Wen,
+//! "IK-Geo: Unified robot inverse kinematics using subproblem decomposition" (2022/2024).
+//! Each finds the angles of one or two rotations `R(k, θ)` (unit axis `k`, right-handed)
+//! from a geometric condition:
+//!
+//! - SP1: `R(k, θ) p1 = p2`, one angle.
+//! - SP2: `R(k1, θ1) p1 = R(k2, θ2) p2`, two angles, up to two solutions.
+//! - SP3: `‖R(k, θ) p1 − p2‖ = d`, up to two solutions.
+//! - SP4: `hᵀ R(k, θ) p = d`, up to two solutions.
+//!
+//! Every solver returns the least-squares answer when no exact one exists (flagged
+//! `exact = false`) and says when the angle is arbitrary (`free`: the condition holds for every
+//! θ, e.g. `p1` on the axis in SP1); a free angle is returned as 0 and the caller picks it.
+//! "Exact" and "free" are decided with [`EXACT_TOL`] and [`FREE_TOL`], relative to the
+//! lengths of the vectors involved, so they do not depend on the units of the model.
+
+use crate::spatial::{cross, dot, norm, scale, sin_cos, sub, Vec3};
+
+/// A 3 × 3 rotation matrix, row-major.
+pub type Mat3 = [[f64; 3]; 3];
+
+/// A subproblem equation counts as solved exactly when its residual is at most this fraction of
+/// the lengths involved (e.g. `|‖R p1 − p2‖ − d| ≤ EXACT_TOL · (‖p1‖ + ‖p2‖)` for SP3).
+pub const EXACT_TOL: f64 = 1e-10;
+
+/// An angle counts as free when the component that would fix it is at most this fraction of
+/// its vector (SP1: the part of `p1` off the axis; SP4: the amplitude of `hᵀ R(k, θ) p`).
+pub const FREE_TOL: f64 = 1e-10;
+
+/// The rotation `R(k, θ) = I + sin θ K + (1 − cos θ) K²` (Rodrigues), `k` a unit vector.
+#[inline]
+pub fn rot(k: Vec3, theta: f64) -> Mat3 {
+    let (s, c) = sin_cos(theta);
+    let v = 1.0 - c;
+    let [x, y, z] = k;
+    [
+        [c + v * x * x, v * x * y - s * z, v * x * z + s * y],
+        [v * x * y + s * z, c + v * y * y, v * y * z - s * x],
+        [v * x * z - s * y, v * y * z + s * x, c + v * z * z],
+    ]
+}
+
+#[inline]
+pub fn mat_vec(a: &Mat3, v: Vec3) -> Vec3 {
+    [dot(a[0], v), dot(a[1], v), dot(a[2], v)]
+}
+
+/// `aᵀ v`.
+#[inline]
+pub fn mat_t_vec(a: &Mat3, v: Vec3) -> Vec3 {
+    std::array::from_fn(|j| a[0][j] * v[0] + a[1][j] * v[1] + a[2][j] * v[2])
+}
+
+#[inline]
+pub fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
+/// `aᵀ b`.
+#[inline]
+pub fn mat_t_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[0][i] * b[0][j] + a[1][i] * b[1][j] + a[2][i] * b[2][j])
+    })
+}
+
+/// `a bᵀ`.
+#[inline]
+pub fn mat_mul_t(a: &Mat3, b: &Mat3) -> Mat3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| dot(a[i], b[j])))
+}
+
+/// `v` without its component along the unit vector `k`.
+#[inline]
+fn off_axis(k: Vec3, v: Vec3) -> Vec3 {
+    sub(v, scale(k, dot(k, v)))
+}
+
+/// One angle of a subproblem.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angle {
+    pub theta: f64,
+    pub exact: bool,
+    pub free: bool,
+}
+
+/// Up to two angles (SP3, SP4), `count` of them valid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angles {
+    pub theta: [f64; 2],
+    pub count: usize,
+    pub exact: bool,
+    pub free: bool,
+}
+
+/// Up to two angle pairs (SP2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnglePairs {
+    pub theta: [(f64, f64); 2],
+    pub count: usize,
+    pub exact: bool,
+    /// Whether `θ1`, `θ2` are free (the vector lies on its axis).
+    pub free: (bool, bool),
+}
+
+/// SP1: `θ` with `R(k, θ) p1 = p2`; least squares (the angle between the projections of `p1`
+/// and `p2` on the plane normal to `k`) when the two differ in length or height along `k`.
+#[inline]
+pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
+    let a = off_axis(k, p1);
+    let b = off_axis(k, p2);
+    let theta = dot(k, cross(a, b)).atan2(dot(a, b));
+    let size = norm(p1).max(norm(p2));
+    let (na, nb) = (norm(a), norm(b));
+    let exact =
+        (na - nb).abs() <= EXACT_TOL * size && (dot(k, p1) - dot(k, p2)).abs() <= EXACT_TOL * size;
+    let free = na <= FREE_TOL * size;
+    Angle {
+        theta: if free { 0.0 } else { theta },
+        exact,
+        free,
+    }
+}
+
+/// SP4: `θ` with `hᵀ R(k, θ) p = d`. `hᵀ R p = C + A cos θ + B sin θ` with `C = (hᵀk)(kᵀp)`,
+/// so `θ = atan2(B, A) ± acos((d − C) / √(A² + B²))`; beyond ±1 the nearest single angle.
+#[inline]
+pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
+    let kp = cross(k, p);
+    let c = dot(h, k) * dot(k, p);
+    let a = dot(h, off_axis(k, p));
+    let b = dot(h, kp);
+    let r = a.hypot(b);
+    let size = norm(h) * norm(p);
+    let rhs = d - c;
+    if r <= FREE_TOL * size {
+        return Angles {
+            theta: [0.0; 2],
+            count: 1,
+            exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
+            free: true,
+        };
+    }
+    let phi = b.atan2(a);
+    let x = rhs / r;
+    if x.abs() >= 1.0 {
+        // One (double or nearest) root: cos(θ − φ) = ±1.
+        let theta = if x > 0.0 {
+            phi
+        } else {
+            phi + std::f64::consts::PI
+        };
+        return Angles {
+            theta: [theta, theta],
+            count: 1,
+            exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
+            free: false,
+        };
+    }
+    let delta = x.acos();
+    Angles {
+        theta: [phi + delta, phi - delta],
+        count: 2,
+        exact: true,
+        free: false,
+    }
+}
+
+/// SP3: `θ` with `‖R(k, θ) p1 − p2‖ = d`, as SP4: `p2ᵀ R p1 = (‖p1‖² + ‖p2‖² − d²) / 2`.
+#[inline]
+pub fn sp3(k: Vec3, p1: Vec3, p2: Vec3, d: f64) -> Angles {
+    let (n1, n2) = (dot(p1, p1), dot(p2, p2));
+    sp4(p2, k, p1, 0.5 * (n1 + n2 - d * d))
+}
+
+/// SP2: `θ1, θ2` with `R(k1, θ1) p1 = R(k2, θ2) p2` (`k1`, `k2` not parallel). Both sides
+/// are the vector `v` on the two cones `k1ᵀv = k1ᵀp1`, `k2ᵀv = k2ᵀp2` of the common length;
+/// `v = α k1 + β k2 + γ k1 × k2` with `γ = ±…`. Least squares (unit directions, `γ = 0`) when
+/// the lengths differ or the cones do not meet.
+pub fn sp2(k1: Vec3, p1: Vec3, k2: Vec3, p2: Vec3) -> AnglePairs {
+    let (n1, n2) = (norm(p1), norm(p2));
+    let size = n1.max(n2);
+    if size == 0.0 {
+        return AnglePairs {
+            theta: [(0.0, 0.0); 2],
+            count: 1,
+            exact: true,
+            free: (true, true),
+        };
+    }
+    // A zero vector has no direction: any unit direction serves, the pair is free anyway.
+    let unit = |p: Vec3, n: f64, k: Vec3| if n > 0.0 { scale(p, 1.0 / n) } else { k };
+    let (u1, u2) = (unit(p1, n1, k1), unit(p2, n2, k2));
+    let c = dot(k1, k2);
+    let s2 = 1.0 - c * c;
+    let (a, b) = (dot(k1, u1), dot(k2, u2));
+    let alpha = (a - b * c) / s2;
+    let beta = (b - a * c) / s2;
+    let g2 = (1.0 - alpha * alpha - beta * beta - 2.0 * alpha * beta * c) / s2;
+    let base = [
+        alpha * k1[0] + beta * k2[0],
+        alpha * k1[1] + beta * k2[1],
+        alpha * k1[2] + beta * k2[2],
+    ];
+    let axis = cross(k1, k2);
+    let mut exact = (n1 - n2).abs() <= EXACT_TOL * size;
+    let gammas: [f64; 2] = if g2 > 0.0 {
+        let g = g2.sqrt();
+        [g, -g]
+    } else {
+        exact &= -g2 <= EXACT_TOL;
+        [0.0, 0.0]
+    };
+    let count = if g2 > 0.0 { 2 } else { 1 };
+    let mut theta = [(0.0, 0.0); 2];
+    let mut free = (false, false);
+    for (t, &g) in theta.iter_mut().zip(&gammas).take(count) {
+        let v = [
+            base[0] + g * axis[0],
+            base[1] + g * axis[1],
+            base[2] + g * axis[2],
+        ];
+        let s1 = sp1(k1, u1, v);
+        let s2 = sp1(k2, u2, v);
+        free = (s1.free, s2.free);
+        *t = (s1.theta, s2.theta);
+    }
+    AnglePairs {
+        theta,
+        count,
+        exact,
+        free,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::add;
+
+    /// splitmix64 uniforms in [−1, 1): reproducible random instances.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        }
+        fn vec(&mut self) -> Vec3 {
+            [self.next(), self.next(), self.next()]
+        }
+        fn unit(&mut self) -> Vec3 {
+            let v = self.vec();
+            scale(v, 1.0 / norm(v))
+        }
+        fn angle(&mut self) -> f64 {
+            std::f64::consts::PI * self.next()
+        }
+    }
+
+    fn wrap(x: f64) -> f64 {
+        let t = std::f64::consts::TAU;
+        x - t * (x / t).round()
+    }
+
+    fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
+        norm(sub(a, b)) <= tol
+    }
+
+    #[test]
+    fn rotation_is_rodrigues() {
+        let mut rng = Rng(1);
+        for _ in 0..100 {
+            let (k, th, v) = (rng.unit(), rng.angle(), rng.vec());
+            let (s, c) = th.sin_cos();
+            // v cos θ + (k × v) sin θ + k (k·v)(1 − cos θ)
+            let want = add(
+                add(scale(v, c), scale(cross(k, v), s)),
+                scale(k, dot(k, v) * (1.0 - c)),
+            );
+            assert!(close(mat_vec(&rot(k, th), v), want, 1e-14));
+        }
+    }
+
+    #[test]
+    fn sp1_recovers_the_angle() {
+        let mut rng = Rng(2);
+        for _ in 0..1000 {
+            let (k, th, p1) = (rng.unit(), rng.angle(), rng.vec());
+            let p2 = mat_vec(&rot(k, th), p1);
+            let s = sp1(k, p1, p2);
+            assert!(s.exact && !s.free);
+            assert!(wrap(s.theta - th).abs() < 1e-11, "{} vs {th}", s.theta);
+        }
+    }
+
+    #[test]
+    fn sp1_flags_least_squares_and_free_angles() {
+        let k = [0.0, 0.0, 1.0];
+        let s = sp1(k, [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
+        assert!(!s.exact && (s.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        let s = sp1(k, [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+        assert!(s.free && s.exact && s.theta == 0.0);
+    }
+
+    #[test]
+    fn sp4_and_sp3_contain_the_angle() {
+        let mut rng = Rng(3);
+        for _ in 0..1000 {
+            let (h, k, p, th) = (rng.vec(), rng.unit(), rng.vec(), rng.angle());
+            let d = dot(h, mat_vec(&rot(k, th), p));
+            let s = sp4(h, k, p, d);
+            assert!(s.exact && !s.free);
+            let best = s.theta[..s.count]
+                .iter()
+                .map(|t| wrap(t - th).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < 1e-8, "sp4 {:?} vs {th}", s.theta);
+            for t in &s.theta[..s.count] {
+                assert!((dot(h, mat_vec(&rot(k, *t), p)) - d).abs() < 1e-12);
+            }
+            let p2 = rng.vec();
+            let d3 = norm(sub(mat_vec(&rot(k, th), p), p2));
+            let s = sp3(k, p, p2, d3);
+            assert!(s.exact && !s.free);
+            for t in &s.theta[..s.count] {
+                assert!((norm(sub(mat_vec(&rot(k, *t), p), p2)) - d3).abs() < 1e-10);
+            }
+            let best = s.theta[..s.count]
+                .iter()
+                .map(|t| wrap(t - th).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < 1e-6, "sp3 {:?} vs {th}", s.theta);
+        }
+    }
+
+    #[test]
+    fn sp3_out_of_reach_is_the_nearest_point() {
+        // A unit circle about z seen from (3, 0, 0): distances 2 … 4; ask for 5.
+        let s = sp3([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0], 5.0);
+        assert!(!s.exact && s.count == 1);
+        assert!((wrap(s.theta[0]).abs() - std::f64::consts::PI).abs() < 1e-15);
+        // Reachable at the boundary: a double root, exact.
+        let s = sp3([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0], 4.0);
+        assert!(s.exact && s.count == 1);
+    }
+
+    #[test]
+    fn sp2_contains_the_pair() {
+        let mut rng = Rng(4);
+        for _ in 0..1000 {
+            let (k1, k2, p1) = (rng.unit(), rng.unit(), rng.vec());
+            let (t1, t2) = (rng.angle(), rng.angle());
+            // p2 such that R(k1, t1) p1 = R(k2, t2) p2.
+            let v = mat_vec(&rot(k1, t1), p1);
+            let p2 = mat_t_vec(&rot(k2, t2), v);
+            let s = sp2(k1, p1, k2, p2);
+            assert!(s.exact && s.count >= 1);
+            for &(a, b) in &s.theta[..s.count] {
+                let l = mat_vec(&rot(k1, a), p1);
+                let r = mat_vec(&rot(k2, b), p2);
+                assert!(close(l, r, 1e-9), "{l:?} {r:?}");
+            }
+            let best = s.theta[..s.count]
+                .iter()
+                .map(|&(a, b)| wrap(a - t1).abs().max(wrap(b - t2).abs()))
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < 1e-6, "{:?} vs {t1} {t2}", s.theta);
+        }
+    }
+
+    #[test]
+    fn sp2_flags_lengths_that_differ() {
+        let s = sp2(
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 2.0, 0.0],
+        );
+        assert!(!s.exact);
+    }
+
+    #[test]
+    fn matrix_helpers_agree() {
+        let mut rng = Rng(5);
+        let a = rot(rng.unit(), rng.angle());
+        let b = rot(rng.unit(), rng.angle());
+        let v = rng.vec();
+        let ab = mat_mul(&a, &b);
+        assert!(close(mat_vec(&ab, v), mat_vec(&a, mat_vec(&b, v)), 1e-14));
+        let atb = mat_t_mul(&a, &b);
+        assert!(close(
+            mat_vec(&atb, v),
+            mat_t_vec(&a, mat_vec(&b, v)),
+            1e-14
+        ));
+        let abt = mat_mul_t(&a, &b);
+        assert!(close(
+            mat_vec(&abt, v),
+            mat_vec(&a, mat_t_vec(&b, v)),
+            1e-14
+        ));
+    }
+}

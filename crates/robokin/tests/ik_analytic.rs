@@ -1,0 +1,376 @@
+//! Analytic IK on the core alone: every solution reproduces the pose, the configuration the
+//! pose came from is among them, families are found from geometry, singular poses flag their
+//! free joints.
+
+use robokin::ik::analytic::{Analytic, Family, Free, Options, Position, Solutions};
+use robokin::kinematics::fk;
+use robokin::spatial::Transform;
+use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+const R: Option<JointKind> = Some(JointKind::Revolute);
+const P: Option<JointKind> = Some(JointKind::Prismatic);
+
+fn row(kind: Option<JointKind>, theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
+    DhRow {
+        kind,
+        theta,
+        d,
+        a,
+        alpha,
+        limits: None,
+        name: String::new(),
+    }
+}
+
+fn chain(rows: &[DhRow], base: Transform, tool: Transform) -> Chain {
+    chain_from_dh(rows, Convention::Standard, base, tool).unwrap()
+}
+
+fn ur5() -> Chain {
+    let d = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
+    let a = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
+    let alpha = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2, 0.0];
+    let rows: Vec<DhRow> = (0..6).map(|i| row(R, 0.0, d[i], a[i], alpha[i])).collect();
+    chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
+}
+
+fn puma() -> Chain {
+    let rows = [
+        row(R, 0.0, 0.67183, 0.0, FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.4318, 0.0),
+        row(R, 0.0, 0.15005, 0.0203, -FRAC_PI_2),
+        row(R, 0.0, 0.4318, 0.0, FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.0, 0.0),
+    ];
+    chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
+}
+
+fn stanford() -> Chain {
+    let rows = [
+        row(R, 0.0, 0.412, 0.0, -FRAC_PI_2),
+        row(R, 0.0, 0.154, 0.0, FRAC_PI_2),
+        row(P, -FRAC_PI_2, 0.0, 0.0, 0.0),
+        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.0, FRAC_PI_2),
+        row(R, 0.0, 0.263, 0.0, 0.0),
+    ];
+    chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
+}
+
+fn scara() -> Chain {
+    let rows = [
+        row(R, 0.0, 0.0, 1.0, 0.0),
+        row(R, 0.0, 0.0, 1.0, PI),
+        row(P, 0.0, 0.0, 0.0, 0.0),
+        row(R, 0.0, 0.0, 0.0, 0.0),
+    ];
+    chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
+}
+
+/// splitmix64 uniforms in [−1, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    }
+}
+
+fn pose_error(a: &Transform, b: &Transform) -> f64 {
+    let mut x = [0.0; 16];
+    let mut y = [0.0; 16];
+    a.write_rows(&mut x);
+    b.write_rows(&mut y);
+    x.iter()
+        .zip(&y)
+        .map(|(u, v)| (u - v).abs())
+        .fold(0.0, f64::max)
+}
+
+fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(TAU);
+    d.min(TAU - d)
+}
+
+/// From random configurations: every solution exact and reproducing the pose (only the tool
+/// position when `position_only`: a planar 2R does not control the orientation), the source
+/// configuration among them. Returns the solution counts seen.
+fn round_trip_on(
+    c: &Chain,
+    family: Family,
+    trials: usize,
+    seed: u64,
+    position_only: bool,
+) -> Vec<usize> {
+    let solver = Analytic::new(c).unwrap();
+    assert_eq!(solver.family(), family);
+    let mut rng = Rng(seed);
+    let mut out = Solutions::default();
+    let mut counts = Vec::new();
+    let opts = Options { limits: false };
+    for _ in 0..trials {
+        let q: Vec<f64> = c
+            .joints()
+            .iter()
+            .map(|j| match j.kind {
+                JointKind::Revolute => PI * rng.next(),
+                JointKind::Prismatic => 0.5 + 0.4 * rng.next(),
+            })
+            .collect();
+        let t = fk(c, &q);
+        solver.solve(&t, opts, &mut out);
+        assert!(out.count >= 1, "no solution for {q:?}");
+        assert!(!out.off_task);
+        let mut found = false;
+        for s in out.as_slice() {
+            assert!(s.exact, "{q:?}: inexact {s:?}");
+            let f = fk(c, &s.q[..c.n()]);
+            let e = if position_only {
+                (0..3).map(|i| (f.p[i] - t.p[i]).abs()).fold(0.0, f64::max)
+            } else {
+                pose_error(&f, &t)
+            };
+            assert!(e < 1e-10, "{q:?}: solution {:?} error {e:e}", s.q);
+            let dist = (0..c.n())
+                .map(|i| match c.joints()[i].kind {
+                    JointKind::Revolute => angle_diff(s.q[i], q[i]),
+                    JointKind::Prismatic => (s.q[i] - q[i]).abs(),
+                })
+                .fold(0.0, f64::max);
+            found |= dist < 1e-7;
+        }
+        assert!(found, "{q:?} not among {:?}", out.as_slice());
+        counts.push(out.count);
+    }
+    counts
+}
+
+fn round_trip(c: &Chain, family: Family, trials: usize, seed: u64) -> Vec<usize> {
+    round_trip_on(c, family, trials, seed, false)
+}
+
+#[test]
+fn ur5_eight_solutions() {
+    let counts = round_trip(&ur5(), Family::ThreeParallel, 300, 1);
+    assert!(counts.iter().filter(|&&k| k == 8).count() > 200);
+}
+
+#[test]
+fn puma_and_stanford() {
+    round_trip(
+        &puma(),
+        Family::SphericalWrist(Position::Intersecting12),
+        300,
+        2,
+    );
+    round_trip(
+        &stanford(),
+        Family::SphericalWrist(Position::Intersecting12Prismatic),
+        300,
+        3,
+    );
+}
+
+#[test]
+fn planar_and_scara() {
+    let p2 = chain(
+        &[row(R, 0.0, 0.0, 0.7, 0.0), row(R, 0.0, 0.0, 0.4, 0.0)],
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    );
+    let counts = round_trip_on(&p2, Family::Planar { prismatic: false }, 200, 4, true);
+    assert!(counts.iter().all(|&k| k == 2));
+    let p3 = chain(
+        &[
+            row(R, 0.0, 0.0, 0.7, 0.0),
+            row(R, 0.3, 0.0, 0.4, 0.0),
+            row(R, 0.0, 0.0, 0.2, 0.0),
+        ],
+        Transform::rot_x(0.4),
+        Transform::translation([0.0, 0.1, 0.0]),
+    );
+    round_trip(&p3, Family::Planar { prismatic: false }, 200, 5);
+    round_trip(&scara(), Family::Planar { prismatic: true }, 200, 6);
+}
+
+#[test]
+fn cartesian() {
+    let c = chain(
+        &[
+            row(P, FRAC_PI_2, 0.0, 0.0, FRAC_PI_2),
+            row(P, FRAC_PI_2, 0.0, 0.0, FRAC_PI_2),
+            row(P, 0.0, 0.0, 0.0, 0.0),
+        ],
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    );
+    round_trip(&c, Family::Cartesian, 50, 7);
+}
+
+#[test]
+fn random_spherical_wrist_and_three_parallel_arms() {
+    let mut rng = Rng(8);
+    for k in 0..40 {
+        let mut r = || rng.next();
+        let alpha = |x: f64| FRAC_PI_2 * (1.0 + 0.8 * x);
+        let (a1, a2, a3, a4, a5) = (r(), r(), r(), r(), r());
+        let wrist = [
+            row(R, r(), 0.3 * r(), 0.0, alpha(a4)),
+            row(R, r(), 0.0, 0.0, alpha(a5)),
+            row(R, r(), 0.2 * r(), 0.1 * r(), r()),
+        ];
+        // Axes 1, 2 intersect (a1 = 0) or axes 2, 3 parallel (α2 = 0).
+        let (first, family) = if k % 2 == 0 {
+            (
+                [
+                    row(R, r(), 0.5 * r(), 0.0, alpha(a1)),
+                    row(R, r(), 0.3 * r(), 0.5 * r(), alpha(a2)),
+                    row(R, r(), 0.2 * r(), 0.4 * r(), alpha(a3)),
+                ],
+                Family::SphericalWrist(Position::Intersecting12),
+            )
+        } else {
+            (
+                [
+                    row(R, r(), 0.5 * r(), 0.3 * r(), alpha(a1)),
+                    row(R, r(), 0.3 * r(), 0.5 * r(), 0.0),
+                    row(R, r(), 0.2 * r(), 0.4 * r(), alpha(a3)),
+                ],
+                Family::SphericalWrist(Position::Parallel23),
+            )
+        };
+        let rows: Vec<DhRow> = first.into_iter().chain(wrist).collect();
+        let base = Transform::rot_x(r()).compose(&Transform::translation([r(), r(), r()]));
+        round_trip(
+            &chain(&rows, base, Transform::rot_z(r())),
+            family,
+            20,
+            100 + k,
+        );
+        let ur_like = [
+            row(R, r(), 0.3 * r(), 0.2 * r(), alpha(a1)),
+            row(R, r(), 0.2 * r(), 0.5 * r(), 0.0),
+            row(R, r(), 0.2 * r(), 0.5 * r(), 0.0),
+            row(R, r(), 0.2 * r(), 0.1 * r(), alpha(a4)),
+            row(R, r(), 0.2 * r(), 0.0, alpha(a5)),
+            row(R, r(), 0.2 * r(), 0.1 * r(), r()),
+        ];
+        round_trip(
+            &chain(&ur_like, base, Transform::IDENTITY),
+            Family::ThreeParallel,
+            20,
+            200 + k,
+        );
+    }
+}
+
+#[test]
+fn aligned_wrist_flags_the_sum() {
+    let c = puma();
+    let solver = Analytic::new(&c).unwrap();
+    let mut out = Solutions::default();
+    let q = [0.3, 0.5, -0.8, 0.7, 0.0, -0.2];
+    let t = fk(&c, &q);
+    solver.solve(&t, Options { limits: false }, &mut out);
+    assert!(out.count >= 1);
+    let mut found = false;
+    for s in out.as_slice() {
+        assert!(pose_error(&fk(&c, &s.q), &t) < 1e-10);
+        if s.q[4].abs() < 1e-9 {
+            assert!(s.free.contains(&Some(Free::Sum(3, 5))), "{s:?}");
+            assert_eq!(s.q[3], 0.0);
+            found |= angle_diff(s.q[3] + s.q[5], q[3] + q[5]) < 1e-9;
+        }
+    }
+    assert!(found, "{:?}", out.as_slice());
+}
+
+#[test]
+fn shoulder_singularity_flags_joint_1() {
+    // The PUMA's wrist centre on axis 1 needs d3 = 0 (no shoulder offset).
+    let rows = [
+        row(R, 0.0, 0.6, 0.0, FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.4318, 0.0),
+        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        row(R, 0.0, 0.4318, 0.0, FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
+        row(R, 0.0, 0.0, 0.0, 0.0),
+    ];
+    let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
+    let solver = Analytic::new(&c).unwrap();
+    let mut out = Solutions::default();
+    // q2 = π/4, q3 = π/2 puts the wrist centre straight above... on axis 1 when
+    // a2 cos q2 = d4 sin(q2 + q3 − π/2)·… : search for it instead of solving by hand.
+    let q = [0.4, FRAC_PI_2, -FRAC_PI_2 + 0.0, 0.3, 0.6, -0.5];
+    let t = fk(&c, &q);
+    solver.solve(&t, Options { limits: false }, &mut out);
+    assert!(out.count >= 1);
+    for s in out.as_slice() {
+        assert!(pose_error(&fk(&c, &s.q), &t) < 1e-10, "{s:?}");
+        assert!(s.free.contains(&Some(Free::Joint(0))), "{s:?}");
+    }
+}
+
+#[test]
+fn unreachable_is_flagged() {
+    let c = ur5();
+    let solver = Analytic::new(&c).unwrap();
+    let mut out = Solutions::default();
+    let t = Transform::translation([3.0, 0.0, 0.0]);
+    solver.solve(&t, Options::default(), &mut out);
+    assert!(out.as_slice().iter().all(|s| !s.exact));
+    // Planar 2R out of reach, and off its plane.
+    let p2 = chain(
+        &[row(R, 0.0, 0.0, 1.0, 0.0), row(R, 0.0, 0.0, 1.0, 0.0)],
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    );
+    let s = Analytic::new(&p2).unwrap();
+    s.solve(
+        &Transform::translation([3.0, 0.0, 0.0]),
+        Options::default(),
+        &mut out,
+    );
+    assert!(out.count == 1 && !out.sol[0].exact);
+    s.solve(
+        &Transform::translation([1.0, 1.0, 0.5]),
+        Options::default(),
+        &mut out,
+    );
+    assert!(out.off_task && out.as_slice().iter().all(|s| s.exact));
+}
+
+#[test]
+fn limits_drop_and_shift() {
+    let mut rows: Vec<DhRow> = vec![row(R, 0.0, 0.0, 1.0, 0.0), row(R, 0.0, 0.0, 1.0, 0.0)];
+    rows[1].limits = Some((0.0, 4.0));
+    let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
+    let s = Analytic::new(&c).unwrap();
+    let mut out = Solutions::default();
+    s.solve(&fk(&c, &[0.2, 3.5]), Options::default(), &mut out);
+    // Elbow 3.5 (shifted from −2.78) kept, the mirror elbow −3.5 → 2.78 also in limits.
+    assert_eq!(out.count, 2);
+    assert!(out.as_slice().iter().any(|x| (x.q[1] - 3.5).abs() < 1e-9));
+    rows[1].limits = Some((0.0, 3.0));
+    let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
+    let s = Analytic::new(&c).unwrap();
+    s.solve(&fk(&c, &[0.2, 2.0]), Options::default(), &mut out);
+    assert_eq!(out.count, 1);
+    s.solve(&fk(&c, &[0.2, 2.0]), Options { limits: false }, &mut out);
+    assert_eq!(out.count, 2);
+}
+
+#[test]
+fn no_family_is_a_model_error() {
+    let rows: Vec<DhRow> = (0..6)
+        .map(|i| row(R, 0.1 * i as f64, 0.3, 0.2, 0.5 + 0.1 * i as f64))
+        .collect();
+    let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
+    let e = Analytic::new(&c).unwrap_err();
+    assert!(e.0.contains("robot.ik"), "{}", e.0);
+}
