@@ -12,6 +12,7 @@ import numpy as np
 
 from . import _core
 from .errors import InputError, InputTypeError, ModelError, TableError
+from .ik import IKBatch, IKSolutions, unpack
 from .links import Fixed, Joint, Link, Prismatic, Revolute
 from .report import ROW_NAMES, SingularityReport, fmt_number
 from .table import DHTable, parse_table, parse_toml
@@ -376,6 +377,40 @@ class Robot:
             spans=tuple(ROW_NAMES[r] for r in spans),
             robot_name=self.name,
         )
+
+    def ik_all(
+        self, T: ArrayLike, info: bool = False, limits: bool = True
+    ) -> np.ndarray | IKSolutions | IKBatch:
+        """Every inverse-kinematics solution of the pose ``T``, analytically.
+
+        The family is found from the chain's geometry at ``q = 0`` (axes ``h_i`` and points on
+        them, ``fk(q) = e^{ξ_1 q_1} ⋯ e^{ξ_n q_n} fk(0)``) and ``T fk(0)⁻¹`` split into the
+        canonical subproblems of IK-Geo: Cartesian, planar 2R/3R, SCARA, spherical-wrist 6R
+        (PUMA, the Stanford arm: wrist centre from the first three joints, then the wrist by
+        SP4 and SP1) and 6R with three parallel axes (the UR family, up to 8 solutions). Arms
+        with fewer than six joints are solved on the directions they control (:meth:`task`).
+
+        ``T`` of shape (4, 4) gives an array (k, n) of the exact solutions (k = 0 out of
+        reach). ``info=True`` gives an :class:`~robokin.ik.IKSolutions` (``.q``, ``.exact``,
+        ``.free``, ``.family``, ``.off_task``): out of reach, it holds the least-squares nearest
+        configurations, flagged ``exact=False``. ``T`` of shape (..., 4, 4) gives an
+        :class:`~robokin.ik.IKBatch` (padded ``.q`` (..., K, n), ``.count``, ``.valid``,
+        ``.exact``), solved in parallel with the GIL released. Revolute angles are wrapped to
+        (−π, π] and shifted by ±2π into the joint limits where needed; solutions outside the
+        limits are dropped unless ``limits=False``. Duplicates (singular poses) are merged.
+        An arm without a closed form raises :class:`ModelError` (use :meth:`ik`)."""
+        record, k, family = self._chain.ik_all(T, bool(limits))
+        n = self.n
+        if record.ndim == 1 and not info:
+            slots = record[2:].reshape(k, n + 7)[: int(record[0])]
+            return slots[slots[:, n] != 0, :n]
+        batch = unpack(record, k, n, family, self.task())
+        return batch.at() if record.ndim == 1 else batch
+
+    def ik_family(self) -> str:
+        """The analytic IK family of this arm (see :meth:`ik_all`); :class:`ModelError` if it
+        has none."""
+        return self._chain.ik_family()
 
     def within_limits(self, q: ArrayLike) -> np.ndarray | bool:
         """Whether each configuration lies within the joint limits, shape (...)."""

@@ -22,6 +22,8 @@ use robokin::kinematics::{ee_velocity, fk, fk_all_into, jacobian_into, joint_tor
 use robokin::singularity::{self, Task};
 use robokin::{chain_from_dh, Chain, Convention, DhRow, Frame, Joint, JointKind, Transform};
 
+mod ik_analytic;
+
 /// Batches at least this large release the GIL.
 const GIL_FREE_MIN: usize = 64;
 

@@ -199,6 +199,32 @@ fn planar_and_scara() {
 }
 
 #[test]
+fn wrist_and_rrpr() {
+    let w = chain(
+        &[
+            row(R, 0.0, 0.1, 0.0, -FRAC_PI_2),
+            row(R, 0.0, 0.0, 0.0, FRAC_PI_2),
+            row(R, 0.0, 0.0, 0.0, 0.0),
+        ],
+        Transform::IDENTITY,
+        Transform::IDENTITY,
+    );
+    round_trip(&w, Family::Wrist, 200, 9);
+    let rrpr = chain(
+        &[
+            row(R, 0.0, 0.0, 1.0, 0.0),
+            row(R, 0.0, 0.0, 1.0, FRAC_PI_2),
+            row(P, 0.0, 0.0, 0.0, 0.0),
+            row(R, 0.0, 0.0, 0.0, 0.0),
+        ],
+        Transform::rot_z(0.3),
+        Transform::IDENTITY,
+    );
+    let counts = round_trip(&rrpr, Family::Rrpr, 200, 10);
+    assert!(counts.iter().all(|&k| k == 2));
+}
+
+#[test]
 fn cartesian() {
     let c = chain(
         &[

@@ -131,6 +131,11 @@ pub enum Family {
     },
     SphericalWrist(Position),
     ThreeParallel,
+    /// Three revolute axes through one point, on their own: orientation only.
+    Wrist,
+    /// R R P R: two parallel revolute axes, a prismatic boom normal to them and a roll about
+    /// the boom (the assignment's Stanford arm).
+    Rrpr,
 }
 
 impl Family {
@@ -153,7 +158,14 @@ impl Family {
                 "spherical wrist, axes 1 and 2 parallel"
             }
             Family::ThreeParallel => "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
+            Family::Wrist => "spherical wrist",
+            Family::Rrpr => "RRPR: parallel shoulder axes, boom normal to them, boom roll",
         }
+    }
+
+    /// Fewer than six joints: solved on the directions the arm controls.
+    pub fn reduced(self) -> bool {
+        !matches!(self, Family::SphericalWrist(_) | Family::ThreeParallel)
     }
 }
 
@@ -386,6 +398,24 @@ impl<'a> Analytic<'a> {
             }
             return Ok(Family::Cartesian);
         }
+        if n == 3 && nrev == 3 && !parallel(self.h[0], self.h[1]) && !parallel(self.h[1], self.h[2])
+        {
+            if let Some(c) = intersection(self.p[0], self.h[0], self.p[1], self.h[1], tol) {
+                if distance_to_line(c, self.p[2], self.h[2]) <= tol {
+                    self.c = c;
+                    return Ok(Family::Wrist);
+                }
+            }
+        }
+        let (h, p) = (self.h, self.p);
+        if self.chain.joint_types() == "RRPR"
+            && parallel(h[0], h[1])
+            && dot(h[0], h[2]).abs() <= PARALLEL_TOL
+            && parallel(h[2], h[3])
+        {
+            self.c = p[3];
+            return Ok(Family::Rrpr);
+        }
         if n <= 4 {
             let first = (0..n).find(|&i| self.revolute[i]).unwrap_or(0);
             let h = self.h[first];
@@ -410,8 +440,6 @@ impl<'a> Analytic<'a> {
         if n != 6 {
             return Err("analytic 6-joint families only; a 5-joint arm has none here".into());
         }
-        let h = self.h;
-        let p = self.p;
         let wrist_revolute = self.revolute[3] && self.revolute[4] && self.revolute[5];
         let axes_distinct = !parallel(h[3], h[4]) && !parallel(h[4], h[5]);
         if wrist_revolute && axes_distinct {
@@ -481,7 +509,7 @@ impl<'a> Analytic<'a> {
     pub fn max_solutions(&self) -> usize {
         match self.family {
             Family::Cartesian => 1,
-            Family::Planar { .. } => 2,
+            Family::Planar { .. } | Family::Rrpr | Family::Wrist => 2,
             Family::SphericalWrist(_) | Family::ThreeParallel => 8,
         }
     }
@@ -526,6 +554,14 @@ impl<'a> Analytic<'a> {
                 acc.best_off = f64::INFINITY;
                 self.planar(t, &g, &mut acc);
             }
+            Family::Wrist => {
+                acc.best_off = f64::INFINITY;
+                self.wrist(&g.r, 0, Partial::new(), &mut acc);
+            }
+            Family::Rrpr => {
+                acc.best_off = f64::INFINITY;
+                self.rrpr(&g, &mut acc);
+            }
             Family::SphericalWrist(pos) => self.spherical(&g, pos, &mut acc),
             Family::ThreeParallel => self.three_parallel(&g, &mut acc),
         }
@@ -567,7 +603,7 @@ impl<'a> Analytic<'a> {
             m[i] = rhs;
             *qi = det(&m) / full;
         }
-        acc.push_reduced(part);
+        acc.push(part);
     }
 
     /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b`, SP1 for `q_a`.
@@ -631,7 +667,45 @@ impl<'a> Analytic<'a> {
                 let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];
                 s.q[r2] = sign(r2) * rest;
             }
-            acc.push_reduced(*s);
+            acc.push(*s);
+        }
+    }
+
+    /// R R P R: the heading `q1 ± q2` from the boom direction (SP1), the boom length from a
+    /// line–circle intersection in the plane, q1 (SP1), the roll (SP1).
+    fn rrpr(&self, g: &Transform, acc: &mut Acc<'_, '_>) {
+        let (h, p, c) = (self.h, self.p, self.c);
+        let s2 = dot(h[1], h[0]).signum();
+        let k = h[0];
+        let heading = sp1(k, h[2], mat_vec(&g.r, h[2])).theta;
+        let r12 = rot(k, heading);
+        // y − p1 − R12 (c − p2) − R12 h3 q3 = R1 (p2 − p1), in the plane normal to k.
+        let flat = |v: Vec3| sub(v, scale(k, dot(k, v)));
+        let u = flat(sub(sub(apply(g, c), p[0]), mat_vec(&r12, sub(c, p[1]))));
+        let dir = mat_vec(&r12, h[2]);
+        let arm = sub(p[1], p[0]);
+        let r = norm(flat(arm));
+        let b = dot(dir, u);
+        let disc = b * b - dot(u, u) + r * r;
+        let roots = if disc > 0.0 {
+            [b + disc.sqrt(), b - disc.sqrt()]
+        } else {
+            [b, b]
+        };
+        for &q3 in &roots[..if disc > 0.0 { 2 } else { 1 }] {
+            let mut s = Partial::new();
+            let s1 = sp1(k, arm, sub(u, scale(dir, q3)));
+            s.q[0] = if s1.free {
+                s = s.with_free(Free::Joint(0));
+                self.rep(0, acc.opts)
+            } else {
+                s1.theta
+            };
+            s.q[1] = s2 * (heading - s.q[0]);
+            s.q[2] = q3;
+            let v = self.normal[3];
+            s.q[3] = sp1(h[3], v, mat_t_vec(&r12, mat_vec(&g.r, v))).theta;
+            acc.push(s);
         }
     }
 
@@ -736,41 +810,45 @@ impl<'a> Analytic<'a> {
             if self.revolute[2] {
                 r = mat_mul(&r, &rot(h[2], part.q[2]));
             }
-            self.wrist(&mat_t_mul(&r, &g.r), *part, acc);
+            self.wrist(&mat_t_mul(&r, &g.r), 3, *part, acc);
         }
     }
 
     /// `R(h4, q4) R(h5, q5) R(h6, q6) = rd`: SP4 for q5, SP1 for q4, then SP1 for q6 from
     /// what remains (well conditioned even near the aligned wrist).
-    fn wrist(&self, rd: &Mat3, part: Partial, acc: &mut Acc<'_, '_>) {
+    /// The joints are `first`, `first + 1`, `first + 2` (the last three of a 6R arm, or a
+    /// wrist on its own).
+    fn wrist(&self, rd: &Mat3, first: usize, part: Partial, acc: &mut Acc<'_, '_>) {
         let opts = acc.opts;
-        let (h4, h5, h6) = (self.h[3], self.h[4], self.h[5]);
+        let [i4, i5, i6] = [first, first + 1, first + 2];
+        let (h4, h5, h6) = (self.h[i4], self.h[i5], self.h[i6]);
         let rd6 = mat_vec(rd, h6);
         let s5 = sp4(h4, h5, h6, dot(h4, rd6));
         for j in 0..s5.count {
             let mut s = part;
-            let q5 = self.pick(&s5, j, 4, opts, &mut s);
+            let q5 = self.pick(&s5, j, i5, opts, &mut s);
             let r5 = rot(h5, q5);
             let w = mat_vec(&r5, h6);
             let s4 = sp1(h4, w, rd6);
             s.exact &= s4.exact;
             let q4 = if s4.free {
+                let (a, b) = (i4 as u8, i6 as u8);
                 s = s.with_free(if dot(w, h4) > 0.0 {
-                    Free::Sum(3, 5)
+                    Free::Sum(a, b)
                 } else {
-                    Free::Difference(3, 5)
+                    Free::Difference(a, b)
                 });
-                self.rep(3, opts)
+                self.rep(i4, opts)
             } else {
                 s4.theta
             };
             let r45 = mat_mul(&rot(h4, q4), &r5);
-            let v = self.normal[5];
+            let v = self.normal[i6];
             let s6 = sp1(h6, v, mat_t_vec(&r45, mat_vec(rd, v)));
             s.exact &= s6.exact;
-            s.q[3] = q4;
-            s.q[4] = q5;
-            s.q[5] = s6.theta;
+            s.q[i4] = q4;
+            s.q[i5] = q5;
+            s.q[i6] = s6.theta;
             acc.push(s);
         }
     }
@@ -830,9 +908,29 @@ impl<'a> Analytic<'a> {
     /// and the others: (task, off-task), lengths divided by the length scale.
     fn residual(&self, t: &Transform, q: &[f64]) -> (f64, f64) {
         let f = fk(self.chain, q);
-        let dp = scale(sub(t.p, f.p), 1.0 / self.length);
+        // The point compared: the wrist centre or a point on the roll axis, which the
+        // orientation does not move; else the tool origin.
+        let dp = if matches!(self.family, Family::Wrist | Family::Rrpr) {
+            let x = apply(&self.m_inv, self.c);
+            sub(apply(t, x), apply(&f, x))
+        } else {
+            sub(t.p, f.p)
+        };
+        let dp = scale(dp, 1.0 / self.length);
         let w = rotation_vector(&mat_mul_t(&t.r, &f.r));
         match self.family {
+            Family::Wrist => (norm(w), norm(dp)),
+            Family::Rrpr => {
+                // Controlled: the position in the plane, the heading about h1, the roll about
+                // the boom; not: the height and the boom's tilt.
+                let k = self.h[0];
+                let boom = f.rotate(self.m_inv.rotate(self.h[2]));
+                let (wk, wb) = (dot(k, w), dot(boom, w));
+                let tilt = norm(sub(sub(w, scale(k, wk)), scale(boom, wb)));
+                let height = dot(k, dp);
+                let in_plane = norm(sub(dp, scale(k, height)));
+                (in_plane.max(wk.abs()).max(wb.abs()), tilt.max(height.abs()))
+            }
             Family::Cartesian => {
                 let inside: f64 = self.basis[..self.n]
                     .iter()
@@ -873,16 +971,14 @@ struct Acc<'s, 'o> {
 }
 
 impl Acc<'_, '_> {
-    /// A solution of a reduced arm: exact and off-task decided by its pose residual.
-    fn push_reduced(&mut self, mut part: Partial) {
-        let (task, off) = self.s.residual(self.target, &part.q[..self.s.n]);
-        part.exact = task <= RESIDUAL_TOL;
-        self.best_off = self.best_off.min(off);
-        self.push(part);
-    }
-
-    fn push(&mut self, part: Partial) {
+    /// Adds a solution; a reduced arm's is exact (and on the task) by its pose residual.
+    fn push(&mut self, mut part: Partial) {
         let s = self.s;
+        if s.family.reduced() {
+            let (task, off) = s.residual(self.target, &part.q[..s.n]);
+            part.exact = task <= RESIDUAL_TOL;
+            self.best_off = self.best_off.min(off);
+        }
         let mut q = part.q;
         for (i, qi) in q.iter_mut().enumerate().take(s.n) {
             let lim = s.limits[i].filter(|_| self.opts.limits);

@@ -1,0 +1,119 @@
+//! Bindings of the analytic inverse kinematics (`robokin::ik::analytic`): poses in, one flat
+//! record of solutions per pose out; python/robokin/ik.py unpacks the records.
+//!
+//! Record of a pose, `2 + K (n + 7)` values: `count`, `off_task` (0/1), then `K` slots of
+//! `q[0..n]`, `exact` (0/1) and two free motions `(code, i, j)` — code 0 none, 1 joint `i`
+//! free, 2 only `q_i + q_j` fixed, 3 only `q_i − q_j` fixed, 4 the joints of bit mask `i`
+//! coupled. Slots from `count` on are zeros.
+
+use super::*;
+use robokin::ik::analytic::{Analytic, Free, Options, Solutions};
+
+/// How far from orthonormal a target pose's rotation may be.
+const POSE_TOL: f64 = 1e-6;
+
+fn free_code(f: Option<Free>) -> [f64; 3] {
+    match f {
+        None => [0.0, -1.0, -1.0],
+        Some(Free::Joint(i)) => [1.0, f64::from(i), -1.0],
+        Some(Free::Sum(i, j)) => [2.0, f64::from(i), f64::from(j)],
+        Some(Free::Difference(i, j)) => [3.0, f64::from(i), f64::from(j)],
+        Some(Free::Coupled(mask)) => [4.0, f64::from(mask), -1.0],
+    }
+}
+
+fn write_record(s: &Solutions, n: usize, k: usize, o: &mut [f64]) {
+    o[0] = s.count as f64;
+    o[1] = f64::from(u8::from(s.off_task));
+    for (j, slot) in o[2..].chunks_mut(n + 7).take(k).enumerate() {
+        if let Some(sol) = s.as_slice().get(j) {
+            slot[..n].copy_from_slice(&sol.q[..n]);
+            slot[n] = f64::from(u8::from(sol.exact));
+            slot[n + 1..n + 4].copy_from_slice(&free_code(sol.free[0]));
+            slot[n + 4..n + 7].copy_from_slice(&free_code(sol.free[1]));
+        } else {
+            slot.fill(0.0);
+        }
+    }
+}
+
+/// Target poses, shape `(4, 4)` or `(..., 4, 4)`, finite and rigid, as configurations of 16
+/// values (row-major).
+fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
+    let py = obj.py();
+    let arr = as_f64_array(obj, "T")?;
+    let shape = arr.shape().to_vec();
+    if shape.len() < 2 || shape[shape.len() - 2..] != [4, 4] {
+        return Err(input_error(
+            py,
+            format!(
+                "T must have shape (4, 4) or (..., 4, 4) (homogeneous poses), got shape {}",
+                shape_str(&shape)
+            ),
+        ));
+    }
+    let mut flat = shape[..shape.len() - 2].to_vec();
+    flat.push(16);
+    let flat = arr.reshape(flat)?;
+    let c = configs(flat.as_any(), 16, "T", "a 4x4 pose, row-major")?;
+    for (k, m) in c.data.chunks(16).enumerate() {
+        let mut rows = [0.0; 16];
+        rows.copy_from_slice(m);
+        let bad = if rows[12..] != [0.0, 0.0, 0.0, 1.0] {
+            Some(format!("bottom row {:?}, not [0, 0, 0, 1]", &rows[12..]))
+        } else {
+            Transform::from_rows(&rows).check_rigid(POSE_TOL).err()
+        };
+        if let Some(why) = bad {
+            let at = if c.leading.is_empty() {
+                String::new()
+            } else {
+                format!(" (pose {k} of the flattened batch)")
+            };
+            return Err(input_error(
+                py,
+                format!("T must be a rigid transform{at}: {why}"),
+            ));
+        }
+    }
+    Ok(c)
+}
+
+#[pymethods]
+impl PyChain {
+    /// The analytic family of this chain, or a ModelError saying why there is none.
+    fn ik_family(&self, py: Python<'_>) -> PyResult<&'static str> {
+        Analytic::new(&self.chain)
+            .map(|a| a.family().name())
+            .map_err(|e| robokin_error(py, "ModelError", e.0))
+    }
+
+    /// Every analytic solution of each pose: (records (..., 2 + K (n + 7)), K, family name).
+    #[pyo3(signature = (poses_, limits=true))]
+    fn ik_all<'py>(
+        &self,
+        py: Python<'py>,
+        poses_: &Bound<'py, PyAny>,
+        limits: bool,
+    ) -> PyResult<(Arr<'py>, usize, &'static str)> {
+        let solver =
+            Analytic::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))?;
+        let c = poses(poses_)?;
+        let (n, k) = (self.chain.n(), solver.max_solutions());
+        let opts = Options { limits };
+        let solver = &solver;
+        let arr = batch(
+            py,
+            &c,
+            &[2 + k * (n + 7)],
+            Solutions::default,
+            |sols, i, data, o| {
+                let mut m = [0.0; 16];
+                m.copy_from_slice(&data[16 * i..16 * i + 16]);
+                solver.solve(&Transform::from_rows(&m), opts, sols);
+                write_record(sols, n, k, o);
+            },
+        )?;
+        Ok((arr, k, solver.family().name()))
+    }
+}
