@@ -147,9 +147,7 @@ class IKBatch:
         )
 
 
-def unpack(
-    record: np.ndarray, k: int, n: int, family: str, task: tuple[str, ...]
-) -> IKBatch:
+def unpack(record: np.ndarray, k: int, n: int, family: str, task: tuple[str, ...]) -> IKBatch:
     """The records (..., 2 + K (n + 7)) of the core as an :class:`IKBatch`."""
     lead = record.shape[:-1]
     count = record[..., 0].astype(np.intp)

@@ -11,15 +11,18 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 const R: Option<JointKind> = Some(JointKind::Revolute);
 const P: Option<JointKind> = Some(JointKind::Prismatic);
 
+/// A joint row `(kind, θ, d, a, α)` of a standard DH table.
 fn row(kind: Option<JointKind>, theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
+    let name = String::new();
+    let limits = None;
     DhRow {
         kind,
         theta,
         d,
         a,
         alpha,
-        limits: None,
-        name: String::new(),
+        limits,
+        name,
     }
 }
 
@@ -35,16 +38,19 @@ fn ur5() -> Chain {
     chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
 }
 
-fn puma() -> Chain {
-    let rows = [
-        row(R, 0.0, 0.67183, 0.0, FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.4318, 0.0),
-        row(R, 0.0, 0.15005, 0.0203, -FRAC_PI_2),
-        row(R, 0.0, 0.4318, 0.0, FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.0, 0.0),
-    ];
+/// The PUMA 560 geometry: shoulder height `d1`, shoulder offset `d3`, elbow offset `a3`.
+fn puma_with(d1: f64, d3: f64, a3: f64) -> Chain {
+    let (d, a) = (
+        [d1, 0.0, d3, 0.4318, 0.0, 0.0],
+        [0.0, 0.4318, a3, 0.0, 0.0, 0.0],
+    );
+    let alpha = [FRAC_PI_2, 0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, 0.0];
+    let rows: Vec<DhRow> = (0..6).map(|i| row(R, 0.0, d[i], a[i], alpha[i])).collect();
     chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
+}
+
+fn puma() -> Chain {
+    puma_with(0.67183, 0.15005, 0.0203)
 }
 
 fn stanford() -> Chain {
@@ -69,15 +75,18 @@ fn scara() -> Chain {
     chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
 }
 
-/// splitmix64 uniforms in [−1, 1).
+/// Reproducible values in [−1, 1) (xorshift64*).
 struct Rng(u64);
 impl Rng {
+    fn new(seed: u64) -> Rng {
+        Rng(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) | 1)
+    }
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        2.0 * (bits as f64 / (1u64 << 53) as f64) - 1.0
     }
 }
 
@@ -109,7 +118,7 @@ fn round_trip_on(
 ) -> Vec<usize> {
     let solver = Analytic::new(c).unwrap();
     assert_eq!(solver.family(), family);
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut out = Solutions::default();
     let mut counts = Vec::new();
     let opts = Options { limits: false };
@@ -240,7 +249,7 @@ fn cartesian() {
 
 #[test]
 fn random_spherical_wrist_and_three_parallel_arms() {
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     for k in 0..40 {
         let mut r = || rng.next();
         let alpha = |x: f64| FRAC_PI_2 * (1.0 + 0.8 * x);
@@ -318,21 +327,12 @@ fn aligned_wrist_flags_the_sum() {
 
 #[test]
 fn shoulder_singularity_flags_joint_1() {
-    // The PUMA's wrist centre on axis 1 needs d3 = 0 (no shoulder offset).
-    let rows = [
-        row(R, 0.0, 0.6, 0.0, FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.4318, 0.0),
-        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
-        row(R, 0.0, 0.4318, 0.0, FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.0, -FRAC_PI_2),
-        row(R, 0.0, 0.0, 0.0, 0.0),
-    ];
-    let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
+    // The wrist centre can reach axis 1 only without the shoulder and elbow offsets.
+    let c = puma_with(0.6, 0.0, 0.0);
     let solver = Analytic::new(&c).unwrap();
     let mut out = Solutions::default();
-    // q2 = π/4, q3 = π/2 puts the wrist centre straight above... on axis 1 when
-    // a2 cos q2 = d4 sin(q2 + q3 − π/2)·… : search for it instead of solving by hand.
-    let q = [0.4, FRAC_PI_2, -FRAC_PI_2 + 0.0, 0.3, 0.6, -0.5];
+    // Upper arm straight up (q2 = π/2), forearm along it (q3 = −π/2; a2 = d4): on axis 1.
+    let q = [0.4, FRAC_PI_2, -FRAC_PI_2, 0.3, 0.6, -0.5];
     let t = fk(&c, &q);
     solver.solve(&t, Options { limits: false }, &mut out);
     assert!(out.count >= 1);

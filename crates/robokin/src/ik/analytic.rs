@@ -777,32 +777,14 @@ impl<'a> Analytic<'a> {
             Position::Parallel23 => {
                 // h2 · (e1⁻¹ y) = h2 · c: SP4 for q1.
                 let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
-                for j in 0..s1.count {
-                    let mut part = Partial::new();
-                    let q1 = self.pick(&s1, j, 0, opts, &mut part);
-                    part.q[0] = q1;
-                    let z = add(mat_t_vec(&rot(h[0], q1), sub(y, p[0])), p[0]);
-                    let (two, k) = self.two_parallel(1, 2, c, z, opts, part);
-                    for s in &two[..k] {
-                        first[count] = *s;
-                        count += 1;
-                    }
-                }
+                let place = |q1: f64| (c, add(mat_t_vec(&rot(h[0], q1), sub(y, p[0])), p[0]));
+                count = self.then_two_parallel(&s1, 0, (1, 2), place, opts, &mut first);
             }
             Position::Parallel12 => {
                 // h1 · y = h1 · (e3 c): SP4 for q3.
                 let s3 = sp4(h[0], h[2], sub(c, p[2]), dot(h[0], sub(y, p[2])));
-                for j in 0..s3.count {
-                    let mut part = Partial::new();
-                    let q3 = self.pick(&s3, j, 2, opts, &mut part);
-                    part.q[2] = q3;
-                    let x = add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]);
-                    let (two, k) = self.two_parallel(0, 1, x, y, opts, part);
-                    for s in &two[..k] {
-                        first[count] = *s;
-                        count += 1;
-                    }
-                }
+                let place = |q3: f64| (add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]), y);
+                count = self.then_two_parallel(&s3, 2, (0, 1), place, opts, &mut first);
             }
         }
         for part in &first[..count] {
@@ -816,6 +798,32 @@ impl<'a> Analytic<'a> {
 
     /// `R(h4, q4) R(h5, q5) R(h6, q6) = rd`: SP4 for q5, SP1 for q4, then SP1 for q6 from
     /// what remains (well conditioned even near the aligned wrist).
+    /// Joint `joint` from `angles`, then the parallel pair `(a, b)` from `e_a e_b x = z` with
+    /// `(x, z) = place(q_joint)`: the wrist centre placed by three joints, into `out`.
+    fn then_two_parallel(
+        &self,
+        angles: &Angles,
+        joint: usize,
+        (a, b): (usize, usize),
+        place: impl Fn(f64) -> (Vec3, Vec3),
+        opts: Options,
+        out: &mut [Partial; 4],
+    ) -> usize {
+        let mut count = 0;
+        for j in 0..angles.count {
+            let mut part = Partial::new();
+            let qj = self.pick(angles, j, joint, opts, &mut part);
+            part.q[joint] = qj;
+            let (x, z) = place(qj);
+            let (two, k) = self.two_parallel(a, b, x, z, opts, part);
+            for s in &two[..k] {
+                out[count] = *s;
+                count += 1;
+            }
+        }
+        count
+    }
+
     /// The joints are `first`, `first + 1`, `first + 2` (the last three of a 6R arm, or a
     /// wrist on its own).
     fn wrist(&self, rd: &Mat3, first: usize, part: Partial, acc: &mut Acc<'_, '_>) {

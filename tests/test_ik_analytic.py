@@ -1,0 +1,307 @@
+"""Analytic inverse kinematics, ``Robot.ik_all``.
+
+* Zoo arms (UR5, UR10e, UR3, PUMA 560, the classic Stanford arm, SCARA, planar 2R, the
+  Cartesian arm, the assignment's RRPR and its spherical wrist) and random arms of each 6R
+  family (spherical wrist with axes 1, 2 intersecting or axes 2, 3 parallel; UR-like with three
+  parallel axes): from random configurations, ``ik_all(fk(q))`` contains ``q`` (modulo 2π) and
+  every solution reproduces the pose on the arm's task directions to 1e-10.
+* EAIK (``eaik``, a C++ IK-Geo implementation) as oracle on the 6R arms: the same number of
+  solutions, and the same set.
+* Singular poses (aligned wrist, UR wrist parallel to the shoulder axes), poses out of reach
+  (least squares, flagged), reduced arms off their plane, joint limits, batches, bad input.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from eaik.IK_HP import HPRobot
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import robokin as rk
+
+PI = math.pi
+TOL = 1e-10
+SEEDS = st.integers(0, 2**32 - 1)
+SOME = settings(max_examples=25, deadline=None)
+
+
+def angle_dist(a: np.ndarray, b: np.ndarray, types: str) -> np.ndarray:
+    """Largest joint difference, revolute joints modulo 2π; broadcasts over leading axes."""
+    d = np.abs(np.asarray(a) - np.asarray(b))
+    rev = np.array([t == "R" for t in types])
+    d = np.where(rev, np.minimum(d % (2 * PI), 2 * PI - d % (2 * PI)), d)
+    return d.max(axis=-1)
+
+
+def rotation_vector(R: np.ndarray) -> np.ndarray:
+    """Axis × angle of a rotation matrix (angles below π/2 suffice here)."""
+    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s = np.linalg.norm(w)
+    angle = math.atan2(s, 0.5 * (np.trace(R) - 1.0))
+    return w if s == 0 else w * angle / s
+
+
+def task_error(robot: rk.Robot, T: np.ndarray, q: np.ndarray) -> float:
+    """The pose error of q against T on the robot's task rows (v: position, ω: rotation)."""
+    F = robot.fk(q)
+    err = np.concatenate([T[:3, 3] - F[:3, 3], rotation_vector(T[:3, :3] @ F[:3, :3].T)])
+    rows = [("vx", "vy", "vz", "ωx", "ωy", "ωz").index(r) for r in robot.task()]
+    return float(np.abs(err[rows]).max())
+
+
+def check_round_trip(robot: rk.Robot, q: np.ndarray) -> np.ndarray:
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and res.exact.all() and not res.off_task
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL, (q, s)
+    assert angle_dist(res.q, q, robot.joint_types).min() < 1e-7, (q, res.q)
+    np.testing.assert_array_equal(robot.ik_all(T), res.q)
+    return res.q
+
+
+ZOO = {
+    "ur5": "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
+    "ur10e": "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
+    "ur3": "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
+    "puma560": "spherical wrist, axes 1 and 2 intersect",
+    "stanford": "spherical wrist, axes 1 and 2 intersect, joint 3 prismatic",
+    "scara": "scara",
+    "planar_2r": "planar",
+    "cartesian": "cartesian",
+    "stanford_rrpr": "RRPR: parallel shoulder axes, boom normal to them, boom roll",
+    "spherical_wrist": "spherical wrist",
+}
+
+
+@pytest.mark.parametrize("name", sorted(ZOO))
+def test_zoo_family(name):
+    assert rk.models.load(name).ik_family() == ZOO[name]
+
+
+@pytest.mark.parametrize("name", sorted(ZOO))
+@SOME
+@given(seed=SEEDS)
+def test_zoo_round_trip(name, seed):
+    robot = rk.models.load(name)
+    q = robot.random_q(rng=seed)
+    sols = check_round_trip(robot, q)
+    assert robot.within_limits(sols).all()
+
+
+# --------------------------------------------------------------------------- EAIK oracle
+
+
+def eaik_robot(robot: rk.Robot) -> tuple[HPRobot, np.ndarray]:
+    """The robot in EAIK's H, P form (axes and offsets at q = 0; no tool rotation), and the
+    rotation of fk(0) that EAIK's poses lack."""
+    F = robot.fk_all(np.zeros(robot.n))
+    axes, points = F[:-1, :3, 2], F[:-1, :3, 3]
+    M = robot.fk(np.zeros(robot.n))
+    P = np.vstack([points[0], np.diff(points, axis=0), M[:3, 3] - points[-1]])
+    return HPRobot(axes, P), M[:3, :3]
+
+
+def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
+    er, RM = eaik_robot(robot)
+    T = robot.fk(q)
+    Te = T.copy()
+    Te[:3, :3] = T[:3, :3] @ RM.T
+    sol = er.IK(Te)
+    theirs = np.asarray(sol.Q)[~np.asarray(sol.is_LS, dtype=bool)] if sol.num_solutions() else []
+    ours = robot.ik_all(T, limits=False)
+    assert len(ours) == len(theirs), (q, ours, theirs)
+    for s in theirs:
+        assert angle_dist(ours, s, robot.joint_types).min() < 1e-6, (s, ours)
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur10e", "puma560"])
+@SOME
+@given(seed=SEEDS)
+def test_counts_and_sets_agree_with_eaik(name, seed):
+    robot = rk.models.load(name)
+    compare_with_eaik(robot, robot.random_q(rng=seed))
+
+
+def random_arm(rng: np.random.Generator, family: str) -> rk.Robot:
+    """A random 6R DH arm of a family: spherical wrist with axes 1, 2 intersecting (a1 = 0)
+    or axes 2, 3 parallel (α2 = 0), or UR-like (α2 = α3 = 0, a5 = 0)."""
+
+    def alpha():
+        return rng.choice([1, -1]) * rng.uniform(0.3, PI - 0.3)
+
+    def u(scale):
+        return scale * rng.uniform(-1, 1)
+
+    if family == "ur":
+        rows = [
+            (u(0.3), u(0.2), alpha()),
+            (u(0.2), u(0.6), 0.0),
+            (u(0.2), u(0.6), 0.0),
+            (u(0.2), u(0.1), alpha()),
+            (u(0.2), 0.0, alpha()),
+            (u(0.2), u(0.1), u(PI)),
+        ]
+    else:
+        a1 = 0.0 if family == "intersecting" else u(0.3)
+        alpha2 = 0.0 if family == "parallel" else alpha()
+        rows = [
+            (u(0.5), a1, alpha()),
+            (u(0.3), u(0.6), alpha2),
+            (u(0.2), u(0.5), alpha()),
+            (u(0.4), 0.0, alpha()),
+            (0.0, 0.0, alpha()),
+            (u(0.2), u(0.1), u(PI)),
+        ]
+    links = [rk.Revolute(d=d, a=a, alpha=al, offset=u(PI)) for d, a, al in rows]
+    return rk.Robot.from_dh(links)
+
+
+@pytest.mark.parametrize("family", ["intersecting", "parallel", "ur"])
+@settings(max_examples=30, deadline=None)
+@given(seed=SEEDS)
+def test_random_6r_arms(family, seed):
+    rng = np.random.default_rng(seed)
+    robot = random_arm(rng, family)
+    q = robot.random_q(rng=rng)
+    check_round_trip(robot, q)
+    compare_with_eaik(robot, q)
+
+
+@pytest.mark.parametrize("family", ["intersecting", "ur"])
+def test_random_arms_with_base_and_tool(family):
+    rng = np.random.default_rng(5)
+    arm = random_arm(rng, family)
+    c, s = math.cos(0.7), math.sin(0.7)
+    base = np.array([[1, 0, 0, 0.3], [0, c, -s, -0.2], [0, s, c, 0.5], [0, 0, 0, 1.0]])
+    tool = np.array([[c, -s, 0, 0.01], [s, c, 0, 0.02], [0, 0, 1, 0.1], [0, 0, 0, 1.0]])
+    robot = rk.Robot.from_dh(arm.links, base=base, tool=tool)
+    for q in robot.random_q(10, rng=1):
+        check_round_trip(robot, q)
+        compare_with_eaik(robot, q)
+
+
+# ------------------------------------------------------------------------ singular poses
+
+
+def test_aligned_wrist_fixes_only_q4_plus_q6():
+    robot = rk.models.load("puma560")
+    q = np.array([0.3, 0.5, -0.8, 0.7, 0.0, -0.2])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    aligned = [i for i in range(len(res)) if abs(res.q[i, 4]) < 1e-9]
+    assert aligned
+    for i in aligned:
+        assert rk.ik.FreeMotion("sum", (3, 5)) in res.free[i]
+        assert res.q[i, 3] == 0.0  # the representative
+        assert angle_dist(res.q[i, 3] + res.q[i, 5], q[3] + q[5], "R") < 1e-9
+        assert "only q4 + q6 fixed" in str(res)
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL
+
+
+def test_ur_wrist_parallel_to_shoulder_axes_is_coupled():
+    robot = rk.models.load("ur5")
+    q = np.array([0.4, -1.0, 1.2, 0.3, 0.0, 0.7])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1
+    for s, free in zip(res.q, res.free, strict=True):
+        assert task_error(robot, T, s) < TOL
+        if abs(s[4]) < 1e-9:
+            assert rk.ik.FreeMotion("coupled", (1, 2, 3, 5)) in free
+    assert any(abs(s[4]) < 1e-9 for s in res.q)
+
+
+def test_out_of_reach_is_least_squares_and_flagged():
+    robot = rk.models.load("ur5")
+    T = np.eye(4)
+    T[:3, 3] = [3.0, 0.0, 0.0]
+    assert robot.ik_all(T).shape == (0, 6)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and not res.exact.any()
+    assert "least squares" in str(res)
+    # The nearest configurations point the arm at the target: stretched toward +x.
+    assert all(robot.fk(s)[0, 3] > 0.5 for s in res.q)
+
+
+def test_planar_arm_off_its_plane():
+    robot = rk.models.load("planar_2r")
+    T = np.eye(4)
+    T[:3, 3] = [1.2, 0.7, 0.3]
+    res = robot.ik_all(T, info=True)
+    assert res.off_task and res.exact.all() and len(res) == 2
+    assert res.task == ("vx", "vy")
+    for s in res.q:
+        np.testing.assert_allclose(robot.fk(s)[:2, 3], T[:2, 3], atol=TOL)
+    assert "out of reach in the other directions" in str(res)
+
+
+def test_limits_drop_and_keep():
+    robot = rk.models.load("puma560")
+    q = np.array([0.3, 0.5, -0.8, 0.7, 0.6, -0.2])
+    T = robot.fk(q)
+    inside = robot.ik_all(T)
+    every = robot.ik_all(T, limits=False)
+    assert len(every) == 8 and 1 <= len(inside) < 8
+    assert robot.within_limits(inside).all()
+    assert not robot.within_limits(every).all()
+    assert np.all(np.abs(every) <= PI)
+
+
+# -------------------------------------------------------------------------------- batches
+
+
+@pytest.mark.parametrize("shape", [(3,), (2, 3), (300,)])
+def test_batch_equals_single_poses(shape):
+    robot = rk.models.load("ur10e")
+    Q = robot.random_q(shape, rng=7)
+    T = robot.fk(Q)
+    T[(0,) * len(shape)][:3, 3] = [5.0, 0, 0]  # one pose out of reach
+    b = robot.ik_all(T)
+    assert b.q.shape == (*shape, 8, 6) and b.count.shape == shape
+    assert b.valid.shape == b.exact.shape == (*shape, 8)
+    assert not b.reachable[(0,) * len(shape)] and b.reachable.sum() == np.prod(shape) - 1
+    assert np.isfinite(b.q).all()
+    np.testing.assert_array_equal(b.q[~b.valid], 0.0)
+    for idx in [(0,) * len(shape), tuple(s - 1 for s in shape)]:
+        one = robot.ik_all(T[idx], info=True)
+        got = b.at(*idx)
+        np.testing.assert_array_equal(got.q, one.q)
+        np.testing.assert_array_equal(got.exact, one.exact)
+        assert got.free == one.free
+    assert "poses" in str(b)
+
+
+# ---------------------------------------------------------------------------- bad input
+
+
+def test_no_closed_form_points_to_ik():
+    with pytest.raises(rk.ModelError, match=r"robot\.ik"):
+        rk.models.load("panda").ik_all(np.eye(4))
+    with pytest.raises(rk.ModelError, match=r"robot\.ik"):
+        rk.models.load("planar_2r_wrist").ik_family()
+
+
+def test_bad_poses():
+    robot = rk.models.load("ur5")
+    with pytest.raises(rk.InputError, match=r"\(4, 4\)"):
+        robot.ik_all(np.eye(3))
+    T = np.eye(4)
+    T[0, 3] = np.nan
+    with pytest.raises(rk.InputError, match="finite"):
+        robot.ik_all(T)
+    T = np.eye(4)
+    T[0, 0] = 2.0
+    with pytest.raises(rk.InputError, match="rigid"):
+        robot.ik_all(T)
+    T = np.eye(4)
+    T[3, 0] = 1.0
+    with pytest.raises(rk.InputError, match="bottom row"):
+        robot.ik_all(np.stack([np.eye(4), T]))
+    with pytest.raises(rk.InputTypeError):
+        robot.ik_all("pose")
