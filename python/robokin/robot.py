@@ -399,12 +399,10 @@ class Robot:
         (−π, π] and shifted by ±2π into the joint limits where needed; solutions outside the
         limits are dropped unless ``limits=False``. Duplicates (singular poses) are merged.
         An arm without a closed form raises :class:`ModelError` (use :meth:`ik`)."""
+        if not info and np.ndim(T) == 2:
+            return self._chain.ik_all_exact(T, bool(limits))
         record, k, family = self._chain.ik_all(T, bool(limits))
-        n = self.n
-        if record.ndim == 1 and not info:
-            slots = record[2:].reshape(k, n + 7)[: int(record[0])]
-            return slots[slots[:, n] != 0, :n]
-        batch = unpack(record, k, n, family, self.task())
+        batch = unpack(record, k, self.n, family, self.task())
         return batch.at() if record.ndim == 1 else batch
 
     def ik_family(self) -> str:

@@ -52,10 +52,11 @@ fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
             ),
         ));
     }
-    let mut flat = shape[..shape.len() - 2].to_vec();
-    flat.push(16);
-    let flat = arr.reshape(flat)?;
-    let c = configs(flat.as_any(), 16, "T", "a 4x4 pose, row-major")?;
+    // Read as configurations of 4 values (the rows), which checks finiteness and names a bad
+    // entry's index; then one pose is 4 of them.
+    let mut c = configs(arr.as_any(), 4, "T", "rows of 4x4 poses")?;
+    c.leading.pop();
+    c.count /= 4;
     for (k, m) in c.data.chunks(16).enumerate() {
         let mut rows = [0.0; 16];
         rows.copy_from_slice(m);
@@ -86,6 +87,37 @@ impl PyChain {
         Analytic::new(&self.chain)
             .map(|a| a.family().name())
             .map_err(|e| robokin_error(py, "ModelError", e.0))
+    }
+
+    /// The exact solutions of one pose, shape (k, n): the common call without a record.
+    #[pyo3(signature = (pose, limits=true))]
+    fn ik_all_exact<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        limits: bool,
+    ) -> PyResult<Arr<'py>> {
+        let solver =
+            Analytic::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))?;
+        let c = poses(pose)?;
+        if !c.leading.is_empty() {
+            return Err(input_error(
+                py,
+                "ik_all_exact takes one pose of shape (4, 4)".into(),
+            ));
+        }
+        let mut m = [0.0; 16];
+        m.copy_from_slice(&c.data[..16]);
+        let mut sols = Solutions::default();
+        no_panic(|| solver.solve(&Transform::from_rows(&m), Options { limits }, &mut sols))
+            .map_err(|msg| internal_error(py, msg))?;
+        let exact = || sols.as_slice().iter().filter(|s| s.exact);
+        let n = self.chain.n();
+        let (arr, out) = output(py, &[exact().count()], &[n]);
+        for (row, s) in out.chunks_mut(n.max(1)).zip(exact()) {
+            row.copy_from_slice(&s.q[..n]);
+        }
+        Ok(arr)
     }
 
     /// Every analytic solution of each pose: (records (..., 2 + K (n + 7)), K, family name).

@@ -30,7 +30,8 @@
 //! an axis point or the tool from the base origin (1 if all are 0).
 
 use super::subproblems::{
-    mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, sp1, sp2, sp3, sp4, Angles, Mat3,
+    mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4, Angles,
+    Mat3,
 };
 use crate::kinematics::fk;
 use crate::model::{Chain, JointKind, ModelError};
@@ -196,6 +197,11 @@ pub struct Analytic<'a> {
     /// A unit vector normal to each axis (for SP1 on rotations).
     normal: [Vec3; MAX_JOINTS],
     limits: [Option<(f64, f64)>; MAX_JOINTS],
+    /// The limits widened by a rounding slack (a value at a limit is not a violation);
+    /// infinite without limits.
+    bounds: [(f64, f64); MAX_JOINTS],
+    /// [`DUPLICATE_TOL`], times the length scale for prismatic joints.
+    duplicate_tol: [f64; MAX_JOINTS],
     m: Transform,
     m_inv: Transform,
     /// The wrist centre, or the intersection of axes 5 and 6 (three parallel axes).
@@ -254,10 +260,24 @@ fn apply(t: &Transform, x: Vec3) -> Vec3 {
     add(t.rotate(x), t.p)
 }
 
+/// `x − 2π k` with `k` the nearest whole number of turns. Rounded by adding and removing
+/// 1.5 · 2^52 (as in `sin_cos`): `f64::round` is a library call without SSE4.1.
+#[inline]
+fn minus_turns(x: f64) -> f64 {
+    const SHIFTER: f64 = 6_755_399_441_055_744.0;
+    if x.abs() >= 1e9 {
+        return x.rem_euclid(TAU);
+    }
+    x - TAU * ((x * (1.0 / TAU) + SHIFTER) - SHIFTER)
+}
+
 /// Angle to (−π, π].
+#[inline]
 fn wrap(x: f64) -> f64 {
-    let r = x.rem_euclid(TAU);
-    if r > PI {
+    let r = minus_turns(x);
+    if r <= -PI {
+        r + TAU
+    } else if r > PI {
         r - TAU
     } else {
         r
@@ -343,6 +363,8 @@ impl<'a> Analytic<'a> {
             p: [[0.0; 3]; MAX_JOINTS],
             normal: [[0.0; 3]; MAX_JOINTS],
             limits: [None; MAX_JOINTS],
+            bounds: [(f64::NEG_INFINITY, f64::INFINITY); MAX_JOINTS],
+            duplicate_tol: [DUPLICATE_TOL; MAX_JOINTS],
             m: Transform::IDENTITY,
             m_inv: Transform::IDENTITY,
             c: [0.0; 3],
@@ -371,6 +393,15 @@ impl<'a> Analytic<'a> {
             .fold(0.0, f64::max);
         if s.length == 0.0 {
             s.length = 1.0;
+        }
+        for i in 0..n {
+            if let Some((lo, hi)) = s.limits[i] {
+                let slack = 1e-12 * (1.0 + lo.abs().max(hi.abs()));
+                s.bounds[i] = (lo - slack, hi + slack);
+            }
+            if !s.revolute[i] {
+                s.duplicate_tol[i] = DUPLICATE_TOL * s.length;
+            }
         }
         s.family = s.classify().map_err(none)?;
         Ok(s)
@@ -622,7 +653,7 @@ impl<'a> Analytic<'a> {
         for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
-            let w = add(mat_vec(&rot(hb, qb), sub(x, pb)), pb);
+            let w = add(rotate(hb, qb, sub(x, pb)), pb);
             let sa = sp1(ha, sub(w, pa), sub(z, pa));
             let one = Angles {
                 theta: [sa.theta; 2],
@@ -655,7 +686,7 @@ impl<'a> Analytic<'a> {
         let (x, mut z, theta) = if self.nrev == 3 {
             let v = self.normal[r0];
             let th = sp1(h, v, mat_vec(&g.r, v)).theta;
-            let z = sub(y, mat_vec(&rot(h, th), sub(o, self.p[r2])));
+            let z = sub(y, rotate(h, th, sub(o, self.p[r2])));
             (self.p[r2], z, th)
         } else {
             (o, y, 0.0)
@@ -727,7 +758,7 @@ impl<'a> Analytic<'a> {
                         let mut part = Partial::new();
                         let q3 = self.pick(&s3, j, 2, opts, &mut part);
                         part.q[2] = q3;
-                        let x = sub(add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]), o);
+                        let x = sub(add(rotate(h[2], q3, sub(c, p[2])), p[2]), o);
                         *slot = (part, x);
                     }
                     s3.count
@@ -783,7 +814,7 @@ impl<'a> Analytic<'a> {
             Position::Parallel12 => {
                 // h1 · y = h1 · (e3 c): SP4 for q3.
                 let s3 = sp4(h[0], h[2], sub(c, p[2]), dot(h[0], sub(y, p[2])));
-                let place = |q3: f64| (add(mat_vec(&rot(h[2], q3), sub(c, p[2])), p[2]), y);
+                let place = |q3: f64| (add(rotate(h[2], q3, sub(c, p[2])), p[2]), y);
                 count = self.then_two_parallel(&s3, 2, (0, 1), place, opts, &mut first);
             }
         }
@@ -875,14 +906,15 @@ impl<'a> Analytic<'a> {
             part.q[0] = q1;
             let r1 = rot(h[0], q1);
             let r1h2 = mat_vec(&r1, h[1]);
+            let r1g = mat_t_mul(&r1, &g.r);
             // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
-            let s5 = sp4(h[1], h[4], h[5], dot(r1h2, mat_vec(&g.r, h[5])));
+            let s5 = sp4(h[1], h[4], h[5], dot(h[1], mat_vec(&r1g, h[5])));
             for j5 in 0..s5.count {
                 let mut s = part;
                 let q5 = self.pick(&s5, j5, 4, opts, &mut s);
-                let r5 = rot(h[4], q5);
                 // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
-                let s6 = sp1(h[5], mat_t_vec(&r5, h[1]), mat_t_vec(&g.r, r1h2));
+                let r5h2 = rotate(h[4], -q5, h[1]);
+                let s6 = sp1(h[5], r5h2, mat_t_vec(&g.r, r1h2));
                 s.exact &= s6.exact;
                 let q6 = if s6.free {
                     s = s.with_free(Free::Coupled(0b10_1110));
@@ -890,16 +922,16 @@ impl<'a> Analytic<'a> {
                 } else {
                     -s6.theta
                 };
-                // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4.
-                let w = mat_mul_t(&mat_t_mul(&r1, &g.r), &mat_mul(&r5, &rot(h[5], q6)));
+                // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
                 let v = self.normal[1];
-                let st = sp1(h[1], v, mat_vec(&w, v));
+                let w = mat_vec(&r1g, rotate(h[5], -q6, rotate(h[4], -q5, v)));
+                let st = sp1(h[1], v, w);
                 s.exact &= st.exact;
                 let theta = st.theta;
                 // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
                 let z = sub(
                     add(mat_t_vec(&r1, sub(y, p[0])), p[0]),
-                    mat_vec(&rot(h[1], theta), sub(c, p[3])),
+                    rotate(h[1], theta, sub(c, p[3])),
                 );
                 s.q[4] = q5;
                 s.q[5] = q6;
@@ -988,11 +1020,11 @@ impl Acc<'_, '_> {
             self.best_off = self.best_off.min(off);
         }
         let mut q = part.q;
-        for (i, qi) in q.iter_mut().enumerate().take(s.n) {
-            let lim = s.limits[i].filter(|_| self.opts.limits);
-            if s.revolute[i] {
+        let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
+        for ((qi, &revolute), &(lo, hi)) in joints {
+            if revolute {
                 *qi = wrap(*qi);
-                if let Some((lo, hi)) = lim {
+                if self.opts.limits {
                     if *qi < lo {
                         *qi += TAU;
                     } else if *qi > hi {
@@ -1000,22 +1032,15 @@ impl Acc<'_, '_> {
                     }
                 }
             }
-            if let Some((lo, hi)) = lim {
-                // Rounding at a limit is not a violation.
-                let slack = 1e-12 * (1.0 + lo.abs().max(hi.abs()));
-                if *qi < lo - slack || *qi > hi + slack {
-                    return;
-                }
+            if self.opts.limits && (*qi < lo || *qi > hi) {
+                return;
             }
         }
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {
                 let d = a[i] - q[i];
-                if s.revolute[i] {
-                    wrap(d).abs() <= DUPLICATE_TOL
-                } else {
-                    d.abs() <= DUPLICATE_TOL * s.length
-                }
+                let tol = s.duplicate_tol[i];
+                d.abs() <= tol || (s.revolute[i] && minus_turns(d).abs() <= tol)
             })
         };
         let out = &mut *self.out;

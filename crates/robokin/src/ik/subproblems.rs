@@ -40,6 +40,15 @@ pub fn rot(k: Vec3, theta: f64) -> Mat3 {
     ]
 }
 
+/// `R(k, θ) v` without forming the matrix: `v cos θ + (k × v) sin θ + k (k·v)(1 − cos θ)`.
+#[inline]
+pub fn rotate(k: Vec3, theta: f64, v: Vec3) -> Vec3 {
+    let (s, c) = sin_cos(theta);
+    let kv = dot(k, v) * (1.0 - c);
+    let kxv = cross(k, v);
+    std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv)
+}
+
 #[inline]
 pub fn mat_vec(a: &Mat3, v: Vec3) -> Vec3 {
     [dot(a[0], v), dot(a[1], v), dot(a[2], v)]
@@ -132,7 +141,8 @@ pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
     let c = dot(h, k) * dot(k, p);
     let a = dot(h, off_axis(k, p));
     let b = dot(h, kp);
-    let r = a.hypot(b);
+    // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
+    let r = (a * a + b * b).sqrt();
     let size = norm(h) * norm(p);
     let rhs = d - c;
     if r <= FREE_TOL * size {
@@ -283,6 +293,7 @@ mod tests {
                 scale(k, dot(k, v) * (1.0 - c)),
             );
             assert!(close(mat_vec(&rot(k, th), v), want, 1e-14));
+            assert!(close(rotate(k, th, v), want, 1e-14));
         }
     }
 
