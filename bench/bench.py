@@ -608,12 +608,33 @@ def report(
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def arguments(doc: str, argv: list[str] | None) -> tuple[Settings, Path | None]:
+    """The command line of a benchmark script: ``--quick`` and ``--json FILE``."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short run: fewer, shorter repeats")
     parser.add_argument("--json", metavar="FILE", type=Path, help="also write the numbers here")
     args = parser.parse_args(argv)
-    settings = QUICK if args.quick else FULL
+    return (QUICK if args.quick else FULL), args.json
+
+
+def print_goals(goals: list[Goal]) -> None:
+    print("\ngoals")
+    for goal in goals:
+        detail = "; ".join(
+            f"{ref.lib}: {best:.2f}x min, {median:.2f}x median"
+            for ref, (median, best) in zip(goal.references, goal.ratios(), strict=True)
+        )
+        print(f"  {'PASS' if goal.passed() else 'MISS'}  {goal.text}  ({detail})")
+
+
+def write_json(path: Path | None, data: dict[str, Any]) -> None:
+    if path:
+        path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        print(f"\nwrote {path}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    settings, json_path = arguments(__doc__, argv)
 
     env = environment()
     print_environment(env, settings)
@@ -644,18 +665,8 @@ def main(argv: list[str] | None = None) -> int:
         measure(group, settings)
         print_group(group)
 
-    print("\ngoals")
-    for goal in goals:
-        detail = "; ".join(
-            f"{ref.lib}: {best:.2f}x min, {median:.2f}x median"
-            for ref, (median, best) in zip(goal.references, goal.ratios(), strict=True)
-        )
-        print(f"  {'PASS' if goal.passed() else 'MISS'}  {goal.text}  ({detail})")
-
-    if args.json:
-        data = report(settings, env, checks, groups, goals)
-        args.json.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-        print(f"\nwrote {args.json}")
+    print_goals(goals)
+    write_json(json_path, report(settings, env, checks, groups, goals))
     return 0
 
 

@@ -35,19 +35,24 @@ class FreeMotion(NamedTuple):
         return f"{', '.join(names)} coupled (one free motion)"
 
 
-def _free(codes: np.ndarray) -> tuple[FreeMotion, ...]:
-    """Decodes the (2, 3) free-motion codes of one solution."""
+def _free(codes: np.ndarray) -> tuple[tuple[FreeMotion, ...], ...]:
+    """Decodes the (k, 2, 3) free-motion codes of k solutions."""
+    if not codes[..., 0].any():  # the common, non-singular case
+        return ((),) * len(codes)
     out = []
-    for code, i, j in codes.astype(int):
-        if code == 0:
-            continue
-        if code == 4:
-            joints = tuple(b for b in range(8) if (i >> b) & 1)
-        elif code == 1:
-            joints = (i,)
-        else:
-            joints = (i, j)
-        out.append(FreeMotion(_FREE_KINDS[code], joints))
+    for slots in codes.astype(int).tolist():
+        motions = []
+        for code, i, j in slots:
+            if code == 0:
+                continue
+            if code == 4:
+                joints = tuple(b for b in range(8) if (i >> b) & 1)
+            elif code == 1:
+                joints = (i,)
+            else:
+                joints = (i, j)
+            motions.append(FreeMotion(_FREE_KINDS[code], joints))
+        out.append(tuple(motions))
     return tuple(out)
 
 
@@ -128,14 +133,27 @@ class IKBatch:
     def at(self, *index: int) -> IKSolutions:
         """The solutions of the pose at ``index``."""
         k = int(self.count[index])
-        codes = self.free_codes[index]
         return IKSolutions(
             q=self.q[index][:k].copy(),
             exact=self.exact[index][:k].copy(),
-            free=tuple(_free(codes[j]) for j in range(k)),
+            free=_free(self.free_codes[index][:k]),
             family=self.family,
             task=self.task,
             off_task=bool(self.off_task[index]),
+        )
+
+    @staticmethod
+    def one(record: np.ndarray, k: int, n: int, family: str, task: tuple[str, ...]) -> IKSolutions:
+        """The :class:`IKSolutions` of the record (2 + K (n + 7),) of one pose, without
+        building the batch arrays."""
+        slots = record[2:].reshape(k, n + 7)[: int(record[0])]
+        return IKSolutions(
+            q=slots[:, :n].copy(),
+            exact=slots[:, n] != 0,
+            free=_free(slots[:, n + 1 :].reshape(-1, 2, 3)),
+            family=family,
+            task=task,
+            off_task=bool(record[1]),
         )
 
     def __str__(self) -> str:

@@ -402,8 +402,9 @@ class Robot:
         if not info and np.ndim(T) == 2:
             return self._chain.ik_all_exact(T, bool(limits))
         record, k, family = self._chain.ik_all(T, bool(limits))
-        batch = unpack(record, k, self.n, family, self.task())
-        return batch.at() if record.ndim == 1 else batch
+        if record.ndim == 1:
+            return IKBatch.one(record, k, self.n, family, self.task())
+        return unpack(record, k, self.n, family, self.task())
 
     def ik_family(self) -> str:
         """The analytic IK family of this arm (see :meth:`ik_all`); :class:`ModelError` if it

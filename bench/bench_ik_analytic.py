@@ -1,0 +1,270 @@
+"""Side-by-side benchmark of robokin's analytic inverse kinematics against EAIK and ik-geo, UR5.
+
+Times ``robot.ik_all`` per call (one pose) and over a batch of poses, next to EAIK (C++, IK-Geo
+subproblems; ``IK`` and ``IK_batched``) and ik-geo (Rust, the IK-Geo authors'; one pose per
+call), prints the tables of bench/bench.py with ratios to robokin, then the accuracy of each
+solver on the same poses (solutions per pose, worst pose error of a solution) and checks the
+goal: ``ik_all`` at most half of EAIK's time per pose.
+
+    python bench/bench_ik_analytic.py            # full run, about a minute
+    python bench/bench_ik_analytic.py --quick    # fewer, shorter repeats, smaller batch
+    python bench/bench_ik_analytic.py --json out.json
+
+See bench/README.md.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import os
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+import ik_geo
+import numpy as np
+from bench import (
+    Case,
+    Goal,
+    Group,
+    arguments,
+    environment,
+    measure,
+    print_goals,
+    print_group,
+    report,
+    write_json,
+)
+from eaik.IK_HP import HPRobot
+
+import robokin as rk
+
+BATCH = {"full": 10_000, "quick": 2_000}
+CHECK_POSES = 1_000
+#: the peers' models must agree with robokin's fk to this before anything is timed
+TOLERANCE = 1e-12
+
+
+@dataclass
+class Peers:
+    """The UR5 of each solver, all built from robokin's zero configuration: joint axes ``H``
+    and offsets ``P`` (IK-Geo's form). The peers have no tool rotation: their pose of a
+    configuration is robokin's with the rotation of ``fk(0)`` taken off."""
+
+    robot: rk.Robot
+    eaik: HPRobot
+    ikgeo: Any
+    r0: np.ndarray
+
+    @classmethod
+    def load(cls) -> Peers:
+        robot = rk.models.load("ur5")
+        frames = robot.fk_all(np.zeros(6))
+        axes, points = frames[:-1, :3, 2], frames[:-1, :3, 3]
+        m = robot.fk(np.zeros(6))
+        offsets = np.vstack([points[0], np.diff(points, axis=0), m[:3, 3] - points[-1]])
+        ikgeo = ik_geo.Robot.three_parallel_two_intersecting(axes.tolist(), offsets.tolist())
+        return cls(robot, HPRobot(axes, offsets), ikgeo, m[:3, :3])
+
+    def peer_pose(self, T: np.ndarray) -> np.ndarray:
+        """robokin poses (..., 4, 4) in the peers' convention."""
+        out = np.array(T, dtype=float)
+        out[..., :3, :3] = T[..., :3, :3] @ self.r0.T
+        return out
+
+    def check_models(self, Q: np.ndarray) -> float:
+        """Largest fk difference between robokin and each peer (in their convention; ik-geo's
+        rotations are lists of columns)."""
+        ours = self.peer_pose(self.robot.fk(Q))
+        diff = 0.0
+        for q, T in zip(Q, ours, strict=True):
+            diff = max(diff, float(np.abs(self.eaik.fwdKin(q) - T).max()))
+            r, p = self.ikgeo.forward_kinematics(q.tolist())
+            diff = max(diff, float(np.abs(np.array(r).T - T[:3, :3]).max()))
+            diff = max(diff, float(np.abs(np.array(p) - T[:3, 3]).max()))
+        return diff
+
+
+def columns(pose: np.ndarray) -> list[list[float]]:
+    """A pose's rotation as ik-geo takes it: a list of its columns."""
+    return pose[:3, :3].T.tolist()
+
+
+def ikgeo_loop(solver: Any, rotations: list, positions: list) -> list:
+    """ik-geo over a batch, one pose per call (it has no batch call)."""
+    return [solver.get_ik(r, p) for r, p in zip(rotations, positions, strict=True)]
+
+
+# -------------------------------------------------------------------------------- accuracy
+
+
+def solutions(peers: Peers, T: np.ndarray) -> dict[str, list[np.ndarray]]:
+    """The exact (not least-squares) solutions of each solver, per pose."""
+    Te = peers.peer_pose(T)
+    b = peers.robot.ik_all(T, limits=False)
+    ours = [b.q[i][b.valid[i] & b.exact[i]] for i in range(len(T))]
+    eaik = []
+    for pose in Te:
+        sol = peers.eaik.IK(pose)
+        q = np.asarray(sol.Q).reshape(-1, 6)
+        eaik.append(q[~np.asarray(sol.is_LS, dtype=bool)] if sol.num_solutions() else q)
+    geo = []
+    for pose in Te:
+        found = peers.ikgeo.get_ik(columns(pose), pose[:3, 3].tolist())
+        geo.append(np.array([q for q, ls in found if not ls]).reshape(-1, 6))
+    return {"robokin": ours, "EAIK": eaik, "ik-geo": geo}
+
+
+def accuracy(peers: Peers, T: np.ndarray) -> dict[str, dict[str, float]]:
+    """Per solver: mean solutions per pose, poses whose count equals robokin's, the worst
+    pose error (max abs entry of fk(q) − T) over all its solutions, non-finite solutions."""
+    found = solutions(peers, T)
+    out = {}
+    for name, per_pose in found.items():
+        worst, bad = 0.0, 0
+        for sols, target in zip(per_pose, T, strict=True):
+            finite = sols[np.isfinite(sols).all(axis=1)]
+            bad += len(sols) - len(finite)
+            if len(finite):
+                worst = max(worst, float(np.abs(peers.robot.fk(finite) - target).max()))
+        out[name] = {
+            "mean_solutions": float(np.mean([len(s) for s in per_pose])),
+            "counts_equal_robokin": int(
+                sum(len(a) == len(b) for a, b in zip(per_pose, found["robokin"], strict=True))
+            ),
+            "worst_pose_error": worst,
+            "non_finite": bad,
+        }
+    return out
+
+
+def print_accuracy(acc: dict[str, dict[str, float]], poses: int) -> None:
+    print(f"\naccuracy on {poses:,} random UR5 poses (exact solutions only, joint limits off)")
+    print(
+        f"  {'solver':<8} {'solutions/pose':>14} {'count = robokin':>16} {'worst |fk(q) - T|':>18}"
+    )
+    for name, a in acc.items():
+        extra = f"  ({a['non_finite']} non-finite solutions)" if a["non_finite"] else ""
+        print(
+            f"  {name:<8} {a['mean_solutions']:>14.3f} {a['counts_equal_robokin']:>16,} "
+            f"{a['worst_pose_error']:>18.1e}{extra}"
+        )
+
+
+# ---------------------------------------------------------------------------------- groups
+
+
+def groups(peers: Peers, T: np.ndarray, subset: int) -> tuple[list[Group], list[Goal]]:
+    robot, n = peers.robot, len(T)
+    Te = peers.peer_pose(T)
+    t, te = T[0].copy(), Te[0].copy()
+    r, p = columns(te), te[:3, 3].tolist()
+    threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    eaik_call = Case("EAIK", "robot.IK(T)", "ik(t)", {"ik": peers.eaik.IK, "t": te})
+    call = Group(
+        "analytic IK, one call (one UR5 pose -> its solutions)",
+        [
+            Case("robokin", "robot.ik_all(T)", "ik(t)", {"ik": robot.ik_all, "t": t}),
+            Case(
+                "robokin",
+                "robot.ik_all(T, info=True)",
+                "ik(t, info=True)",
+                {"ik": robot.ik_all, "t": t},
+                note="with flags and free joints",
+            ),
+            eaik_call,
+            Case(
+                "ik-geo",
+                "robot.get_ik(R, p)",
+                "ik(r, p)",
+                {"ik": peers.ikgeo.get_ik, "r": r, "p": p},
+                note="R (as columns), p as lists: its input",
+            ),
+        ],
+    )
+    rs = [columns(pose) for pose in Te[:subset]]
+    ps = [pose[:3, 3].tolist() for pose in Te[:subset]]
+    eaik_batch = Case(
+        "EAIK",
+        f"IK_batched(T, {threads})",
+        "ikb(T, k)",
+        {"ikb": peers.eaik.IK_batched, "T": Te, "k": threads},
+        note=f"{threads} worker threads",
+    )
+    batch = Group(
+        f"analytic IK, batch of {n:,} poses (T of shape ({n:,}, 4, 4))",
+        [
+            Case(
+                "robokin",
+                "robot.ik_all(T)",
+                "ik(T)",
+                {"ik": robot.ik_all, "T": T},
+                note="parallel, GIL released",
+            ),
+            eaik_batch,
+            Case(
+                "EAIK",
+                "loop: robot.IK(T[i])",
+                "[ik(x) for x in T]",
+                {"ik": peers.eaik.IK, "T": Te},
+                note="Python loop",
+            ),
+            Case(
+                "ik-geo",
+                "loop: robot.get_ik(R, p)",
+                "run(g, rs, ps)",
+                {"run": ikgeo_loop, "g": peers.ikgeo, "rs": rs, "ps": ps},
+                n / subset,
+                f"Python loop on {subset:,} poses, x{n / subset:g}",
+            ),
+        ],
+        n,
+    )
+    goals = [
+        Goal("ik_all per call at most half of EAIK's time", call, [eaik_call], 2.0),
+        Goal(
+            f"ik_all batch of {n:,} at most half of EAIK's batched time", batch, [eaik_batch], 2.0
+        ),
+    ]
+    return [call, batch], goals
+
+
+def main(argv: list[str] | None = None) -> int:
+    settings, json_path = arguments(__doc__, argv)
+
+    env = environment()
+    env["eaik"] = importlib.metadata.version("eaik")
+    env["ik_geo"] = importlib.metadata.version("ik-geo")
+    print(f"robokin analytic IK benchmark, UR5 ({settings.name} mode)")
+    print(f"python {env['python']} on {env['platform']}, {env['cpu']}")
+    print(f"CPUs: {env['cpu_count']} ({env['cpus_usable']} usable by this process)")
+    print(f"eaik {env['eaik']}, ik-geo {env['ik_geo']}, robokin {env['robokin']}")
+    print(
+        f"times: median and min of {settings.repeats} interleaved repeats of about "
+        f"{settings.target:g} s each; vs robokin = median / robokin's median, (min) = min / "
+        "robokin's min (>1: robokin faster); goals are judged on the min ratios"
+    )
+
+    peers = Peers.load()
+    Q = peers.robot.random_q(BATCH[settings.name], rng=np.random.default_rng(2024))
+    T = peers.robot.fk(Q)
+    diff = peers.check_models(Q[:CHECK_POSES])
+    print(f"\ncheck: EAIK and ik-geo models vs robokin fk on {CHECK_POSES:,} q: {diff:.1e}")
+    if diff > TOLERANCE:
+        print("the peers' models do not agree with robokin: not timing", file=sys.stderr)
+        return 1
+    acc = accuracy(peers, T[:CHECK_POSES])
+    print_accuracy(acc, CHECK_POSES)
+
+    timed, goals = groups(peers, T, settings.rtb_subset)
+    for group in timed:
+        measure(group, settings)
+        print_group(group)
+    print_goals(goals)
+    data = report(settings, env, {"peer_models_vs_robokin_fk": {"fk": diff}}, timed, goals)
+    write_json(json_path, {**data, "accuracy": acc})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
