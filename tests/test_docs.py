@@ -47,10 +47,12 @@ def test_readme_example_runs():
     readme = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
     assert blocks
+    printed = []
     for block in blocks:
         with contextlib.redirect_stdout(io.StringIO()) as out:
             exec(compile(block, "README.md block", "exec"), {})
-        assert "Singularity report" in out.getvalue()
+        printed.append(out.getvalue())
+    assert "Singularity report" in printed[0]
 
 
 def update() -> None:

@@ -8,6 +8,7 @@
 
 from . import models
 from .errors import Error, InputError, InputTypeError, InternalError, ModelError, TableError
+from .ik import FreeMotion, IKBatch, IKSolutions
 from .links import Fixed, Joint, Prismatic, Revolute
 from .report import SingularityReport, format_matrix
 from .robot import Robot, task_rows
@@ -17,6 +18,9 @@ __all__ = [
     "DHTable",
     "Error",
     "Fixed",
+    "FreeMotion",
+    "IKBatch",
+    "IKSolutions",
     "InputError",
     "InputTypeError",
     "InternalError",

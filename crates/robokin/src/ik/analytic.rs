@@ -30,8 +30,8 @@
 //! an axis point or the tool from the base origin (1 if all are 0).
 
 use super::subproblems::{
-    mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4, Angles,
-    Mat3,
+    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4,
+    Angles, Mat3,
 };
 use crate::kinematics::fk;
 use crate::model::{Chain, JointKind, ModelError};
@@ -293,7 +293,7 @@ fn rotation_vector(e: &Mat3) -> Vec3 {
     ];
     let s = norm(vee);
     let c = 0.5 * (e[0][0] + e[1][1] + e[2][2] - 1.0);
-    let angle = s.atan2(c);
+    let angle = atan2(s, c);
     if c > 0.0 || s > 1e-6 {
         return if s == 0.0 {
             [0.0; 3]

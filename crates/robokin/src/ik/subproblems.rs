@@ -27,6 +27,73 @@ pub const EXACT_TOL: f64 = 1e-10;
 /// its vector (SP1: the part of `p1` off the axis; SP4: the amplitude of `hᵀ R(k, θ) p`).
 pub const FREE_TOL: f64 = 1e-10;
 
+/// `atan2(y, x)` within an ulp or two of the library function and about twice as fast: the
+/// ratio of the smaller to the larger magnitude reduced about 0.5, 1 or 1.5 and the odd
+/// polynomial of fdlibm's `atan` (its coefficients and its split values of atan(0.5), atan(1),
+/// atan(1.5), π/2), then the octant restored. Zeros, infinities and NaN take the library path.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    const HI: [f64; 4] = [
+        4.636_476_090_008_061e-1,
+        std::f64::consts::FRAC_PI_4,
+        9.827_937_232_473_29e-1,
+        std::f64::consts::FRAC_PI_2,
+    ];
+    const LO: [f64; 4] = [
+        2.269_877_745_296_168_7e-17,
+        3.061_616_997_868_383e-17,
+        1.390_331_103_123_099_8e-17,
+        6.123_233_995_736_766e-17,
+    ];
+    const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax > 0.0 && ay > 0.0 && ax.is_finite() && ay.is_finite()) {
+        return y.atan2(x);
+    }
+    // atan(ay / ax) in [0, π/2], as fdlibm's atan of a non-negative argument.
+    let t = ay / ax;
+    let (id, r) = if t < 0.4375 {
+        (usize::MAX, t)
+    } else if t < 0.6875 {
+        (0, (2.0 * t - 1.0) / (2.0 + t))
+    } else if t < 1.1875 {
+        (1, (t - 1.0) / (t + 1.0))
+    } else if t < 2.4375 {
+        (2, (t - 1.5) / (1.0 + 1.5 * t))
+    } else {
+        (3, -1.0 / t)
+    };
+    let z = r * r;
+    let w = z * z;
+    let s1 = z
+        * (3.333_333_333_333_293e-1
+            + w * (1.428_571_427_250_346_6e-1
+                + w * (9.090_887_133_436_507e-2
+                    + w * (6.661_073_137_387_531e-2
+                        + w * (4.976_877_994_615_932_4e-2 + w * 1.628_582_011_536_578_2e-2)))));
+    let s2 = w
+        * (-1.999_999_999_987_648_3e-1
+            + w * (-1.111_111_040_546_235_6e-1
+                + w * (-7.691_876_205_044_83e-2
+                    + w * (-5.833_570_133_790_573_5e-2 + w * -3.653_157_274_421_691_6e-2))));
+    let a = if id == usize::MAX {
+        r - r * (s1 + s2)
+    } else {
+        HI[id] - ((r * (s1 + s2) - LO[id]) - r)
+    };
+    // Back to the octant of (x, y).
+    let a = if x > 0.0 {
+        a
+    } else {
+        std::f64::consts::PI - (a - PI_LO)
+    };
+    if y < 0.0 {
+        -a
+    } else {
+        a
+    }
+}
+
 /// The rotation `R(k, θ) = I + sin θ K + (1 − cos θ) K²` (Rodrigues), `k` a unit vector.
 #[inline]
 pub fn rot(k: Vec3, theta: f64) -> Mat3 {
@@ -120,7 +187,7 @@ pub struct AnglePairs {
 pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
     let a = off_axis(k, p1);
     let b = off_axis(k, p2);
-    let theta = dot(k, cross(a, b)).atan2(dot(a, b));
+    let theta = atan2(dot(k, cross(a, b)), dot(a, b));
     let size = norm(p1).max(norm(p2));
     let (na, nb) = (norm(a), norm(b));
     let exact =
@@ -153,7 +220,7 @@ pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
             free: true,
         };
     }
-    let phi = b.atan2(a);
+    let phi = atan2(b, a);
     let x = rhs / r;
     if x.abs() >= 1.0 {
         // One (double or nearest) root: cos(θ − φ) = ±1.
@@ -279,6 +346,30 @@ mod tests {
 
     fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
         norm(sub(a, b)) <= tol
+    }
+
+    #[test]
+    fn fast_atan2_matches_the_library() {
+        let mut rng = Rng(9);
+        let mut worst = 0.0f64;
+        for k in 0..200_000 {
+            // Magnitudes over many decades, and exact ratios at the split points.
+            let scale = 10f64.powi(k % 13 - 6);
+            let (y, x) = (rng.next() * scale, rng.next());
+            let (y, x) = if k % 7 == 0 { (x * 0.4375, x) } else { (y, x) };
+            worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
+        }
+        assert!(worst <= 2.0 * f64::EPSILON, "worst error {worst:e}");
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (f64::INFINITY, 1.0),
+            (1.0, -1.0),
+        ] {
+            assert_eq!(atan2(y, x), y.atan2(x));
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan());
     }
 
     #[test]
