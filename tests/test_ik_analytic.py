@@ -217,6 +217,45 @@ def test_ur_wrist_parallel_to_shoulder_axes_is_coupled():
     assert any(abs(s[4]) < 1e-9 for s in res.q)
 
 
+def test_shoulder_singularity_frees_q1():
+    # Without shoulder and elbow offsets the wrist centre can reach axis 1: q2 = π/2 puts the
+    # upper arm straight up and q3 = −π/2 the forearm along it (a2 = d4).
+    links = [
+        rk.Revolute(d=0.6, alpha=PI / 2),
+        rk.Revolute(a=0.4318),
+        rk.Revolute(alpha=-PI / 2),
+        rk.Revolute(d=0.4318, alpha=PI / 2),
+        rk.Revolute(alpha=-PI / 2),
+        rk.Revolute(),
+    ]
+    robot = rk.Robot.from_dh(links)
+    q = np.array([0.4, PI / 2, -PI / 2, 0.3, 0.6, -0.5])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1
+    for s, free in zip(res.q, res.free, strict=True):
+        assert rk.FreeMotion("joint", (0,)) in free and s[0] == 0.0
+        assert task_error(robot, T, s) < TOL
+    assert "q1 free" in str(res)
+
+
+def test_stretched_elbow_merges_the_two_branches():
+    robot = rk.models.load("planar_2r")
+    T = robot.fk([0.7, 0.0])
+    np.testing.assert_allclose(robot.ik_all(T), [[0.7, 0.0]], atol=1e-7)
+
+
+def test_scara_pose_tilted_off_its_axis():
+    robot = rk.models.load("scara")
+    T = robot.fk([0.3, 0.4, 0.5, 0.6])
+    c, s = math.cos(0.1), math.sin(0.1)
+    T[:3, :3] = T[:3, :3] @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    res = robot.ik_all(T, info=True)
+    assert res.off_task and res.exact.all() and len(res) == 2
+    for q in res.q:  # the position is reproduced, the tilt is off the task
+        np.testing.assert_allclose(robot.fk(q)[:3, 3], T[:3, 3], atol=TOL)
+
+
 def test_out_of_reach_is_least_squares_and_flagged():
     robot = rk.models.load("ur5")
     T = np.eye(4)

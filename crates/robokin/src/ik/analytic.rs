@@ -1058,3 +1058,34 @@ impl Acc<'_, '_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_lands_in_the_half_open_interval() {
+        for k in -40..=40 {
+            for base in [-PI, -3.0, -1e-17, 0.0, 0.5, 3.0, PI] {
+                let x = base + f64::from(k) * TAU;
+                let w = wrap(x);
+                assert!(w > -PI && w <= PI, "{x} -> {w}");
+                assert!(minus_turns(w - x).abs() < 1e-12, "{x} -> {w}");
+            }
+        }
+        assert_eq!(wrap(-PI), PI);
+        assert!(minus_turns(wrap(1e12) - 1e12f64.rem_euclid(TAU)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn rotation_vector_inverts_rodrigues_up_to_a_half_turn() {
+        let axis = [2.0f64, -1.0, 0.5];
+        let axis = scale(axis, 1.0 / norm(axis));
+        for angle in [0.0, 1e-9, 0.3, 2.0, PI - 1e-7, PI - 1e-12, PI] {
+            let w = rotation_vector(&rot(axis, angle));
+            // At a half turn the sign of the axis is arbitrary.
+            let d = norm(sub(w, scale(axis, angle))).min(norm(add(w, scale(axis, angle))));
+            assert!(d < 1e-9, "angle {angle}: {w:?}");
+        }
+    }
+}
