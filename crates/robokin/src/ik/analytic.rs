@@ -31,9 +31,10 @@
 
 use super::subproblems::{
     atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4,
-    Angles, Mat3,
+    Angle, Angles, Mat3,
 };
-use crate::kinematics::fk;
+use crate::kinematics::{fk, jacobian_into, Frame};
+use crate::linalg::svd;
 use crate::model::{Chain, JointKind, ModelError};
 use crate::spatial::{add, cross, dot, norm, scale, sub, Transform, Vec3};
 use std::f64::consts::{PI, TAU};
@@ -64,7 +65,8 @@ pub enum Free {
     /// Only `q_i − q_j` is fixed (the axes aligned but opposite).
     Difference(u8, u8),
     /// The joints of this bit mask move together in a one-parameter self-motion (the UR
-    /// wrist axis 6 parallel to axes 2, 3, 4); the solution has the last of them at 0.
+    /// wrist axis 6 parallel to axes 2, 3, 4); the solution returned has q4 in the middle of
+    /// the range that motion can reach.
     Coupled(u8),
 }
 
@@ -325,6 +327,11 @@ impl Partial {
             exact: true,
             free: [None; 2],
         }
+    }
+
+    /// Takes in an SP1's flag.
+    fn take(&mut self, a: Angle) {
+        self.exact &= a.exact;
     }
 
     fn with_free(mut self, f: Free) -> Partial {
@@ -869,7 +876,7 @@ impl<'a> Analytic<'a> {
             let r5 = rot(h5, q5);
             let w = mat_vec(&r5, h6);
             let s4 = sp1(h4, w, rd6);
-            s.exact &= s4.exact;
+            s.take(s4);
             let q4 = if s4.free {
                 let (a, b) = (i4 as u8, i6 as u8);
                 s = s.with_free(if dot(w, h4) > 0.0 {
@@ -884,7 +891,7 @@ impl<'a> Analytic<'a> {
             let r45 = mat_mul(&rot(h4, q4), &r5);
             let v = self.normal[i6];
             let s6 = sp1(h6, v, mat_t_vec(&r45, mat_vec(rd, v)));
-            s.exact &= s6.exact;
+            s.take(s6);
             s.q[i4] = q4;
             s.q[i5] = q5;
             s.q[i6] = s6.theta;
@@ -915,25 +922,39 @@ impl<'a> Analytic<'a> {
                 // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
                 let r5h2 = rotate(h[4], -q5, h[1]);
                 let s6 = sp1(h[5], r5h2, mat_t_vec(&g.r, r1h2));
-                s.exact &= s6.exact;
-                let q6 = if s6.free {
+                s.take(s6);
+                s.q[4] = q5;
+                let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
+                if s6.free {
+                    // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
+                    // representative fixes q4 inside the motion's reachable range (an arbitrary
+                    // q6 or q4 could put the wrist centre out of the reach of joints 2, 3):
+                    // e2 e3 (e4 c) = e1⁻¹ y, then q6 from what the orientation leaves.
                     s = s.with_free(Free::Coupled(0b10_1110));
-                    self.rep(5, opts)
-                } else {
-                    -s6.theta
-                };
+                    s.q[3] = self.coupled_q4(c, z1);
+                    let x = add(rotate(h[3], s.q[3], sub(c, p[3])), p[3]);
+                    let (mut two, k) = self.two_parallel(1, 2, x, z1, opts, s);
+                    for t in two.iter_mut().take(k) {
+                        let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
+                        // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
+                        let v = self.normal[5];
+                        let w = rotate(h[4], -q5, rotate(h[1], -theta, mat_vec(&r1g, v)));
+                        let s6 = sp1(h[5], v, w);
+                        t.take(s6);
+                        t.q[5] = s6.theta;
+                        acc.push(*t);
+                    }
+                    continue;
+                }
+                let q6 = -s6.theta;
                 // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
                 let v = self.normal[1];
                 let w = mat_vec(&r1g, rotate(h[5], -q6, rotate(h[4], -q5, v)));
                 let st = sp1(h[1], v, w);
-                s.exact &= st.exact;
+                s.take(st);
                 let theta = st.theta;
                 // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
-                let z = sub(
-                    add(mat_t_vec(&r1, sub(y, p[0])), p[0]),
-                    rotate(h[1], theta, sub(c, p[3])),
-                );
-                s.q[4] = q5;
+                let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
                 s.q[5] = q6;
                 let (mut two, k) = self.two_parallel(1, 2, p[3], z, opts, s);
                 for t in two.iter_mut().take(k) {
@@ -942,6 +963,73 @@ impl<'a> Analytic<'a> {
                 }
             }
         }
+    }
+
+    /// Checks a 6-joint solution against the pose and, when its error is above [`REFINED`]
+    /// (a subproblem near its degenerate case, a double root or a vector almost on its axis,
+    /// keeps only about half the digits of its angles), takes Newton steps `Δq = J⁺ e`, `e` the
+    /// position and rotation-vector error, `J⁺` the pseudo-inverse without the singular values
+    /// below `1e-13 σ_max`, so that an exact self-motion direction stays put. Returns whether
+    /// the pose is then reproduced (to [`RESIDUAL_TOL`]); a step that does not reduce the error
+    /// is not taken. Near singular poses only: the SVD allocates.
+    fn refine(&self, t: &Transform, q: &mut [f64; MAX_JOINTS]) -> bool {
+        let mut jac = [0.0; 36];
+        let error = |f: &Transform| {
+            let dp = sub(t.p, f.p);
+            let w = rotation_vector(&mat_mul_t(&t.r, &f.r));
+            (
+                [dp[0], dp[1], dp[2], w[0], w[1], w[2]],
+                (norm(dp) / self.length).max(norm(w)),
+            )
+        };
+        let mut size = error(&fk(self.chain, &q[..6])).1;
+        if size > REFINE_FROM {
+            // A least-squares candidate of a branch without a solution: nothing to refine.
+            return false;
+        }
+        for _ in 0..REFINE_STEPS {
+            if size <= REFINED {
+                break;
+            }
+            let f = jacobian_into(self.chain, &q[..6], Frame::Base, &mut jac);
+            let (e, _) = error(&f);
+            let d = svd(&jac, 6, 6);
+            let cut = 1e-13 * d.s[0];
+            let mut next = *q;
+            for (c, &sc) in d.s.iter().enumerate().filter(|(_, &x)| x > cut) {
+                let ue: f64 = (0..6).map(|i| d.u[6 * i + c] * e[i]).sum::<f64>() / sc;
+                for (i, qi) in next.iter_mut().enumerate().take(6) {
+                    *qi += d.v[6 * i + c] * ue;
+                }
+            }
+            // A step along a nearly singular direction can overshoot: keep only improvements.
+            let after = error(&fk(self.chain, &next[..6])).1;
+            if after >= size {
+                break;
+            }
+            (*q, size) = (next, after);
+        }
+        size <= RESIDUAL_TOL
+    }
+
+    /// Three parallel axes, wrist aligned: the planar 3R arm of joints 2, 3, 4 places `c` at
+    /// `z` (after joint 1) for a range of q4. The q4 returned puts the distance from axis 3
+    /// to `c` in the middle of the range that joint 2 can then close (the in-plane link
+    /// lengths `l2` from axis 2 to 3, `l3` from 3 to 4, `l4` from 4 to `c`, `d` from axis 2
+    /// to `z`: `|d − l2| ≤ r ≤ d + l2` and `|l3 − l4| ≤ r ≤ l3 + l4`).
+    fn coupled_q4(&self, c: Vec3, z: Vec3) -> f64 {
+        let (h, p) = (self.h, self.p);
+        let flat = |v: Vec3| norm(sub(v, scale(h[1], dot(h[1], v))));
+        let d = flat(sub(z, p[1]));
+        let l2 = flat(sub(p[2], p[1]));
+        let (l3, l4) = (flat(sub(p[3], p[2])), flat(sub(c, p[3])));
+        let lo = (d - l2).abs().max((l3 - l4).abs());
+        let hi = (d + l2).min(l3 + l4);
+        let r = 0.5 * (lo + hi);
+        // The distance in 3D adds the offset along the axes, which no joint changes.
+        let along = dot(h[1], sub(c, p[2]));
+        let s4 = sp3(h[3], sub(c, p[3]), sub(p[2], p[3]), r.hypot(along));
+        s4.theta[0]
     }
 
     /// The pose error of `q` against `t`, split into the directions the (reduced) arm controls
@@ -1000,6 +1088,14 @@ impl<'a> Analytic<'a> {
     }
 }
 
+/// Newton steps of [`Analytic::refine`] at most.
+const REFINE_STEPS: usize = 6;
+/// A 6-joint solution whose pose error (lengths over the length scale, radians) is at most
+/// this is kept as it is: the subproblems are that accurate away from degenerate cases.
+const REFINED: f64 = 1e-13;
+/// Above this error a candidate is a least-squares answer, not a degraded solution.
+const REFINE_FROM: f64 = 1e-6;
+
 /// Collects solutions: angles wrapped, limits applied, duplicates merged.
 struct Acc<'s, 'o> {
     s: &'s Analytic<'s>,
@@ -1018,6 +1114,8 @@ impl Acc<'_, '_> {
             let (task, off) = s.residual(self.target, &part.q[..s.n]);
             part.exact = task <= RESIDUAL_TOL;
             self.best_off = self.best_off.min(off);
+        } else {
+            part.exact = s.refine(self.target, &mut part.q);
         }
         let mut q = part.q;
         let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
