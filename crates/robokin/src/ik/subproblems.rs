@@ -27,7 +27,7 @@ pub const EXACT_TOL: f64 = 1e-10;
 /// its vector (SP1: the part of `p1` off the axis; SP4: the amplitude of `hᵀ R(k, θ) p`).
 pub const FREE_TOL: f64 = 1e-10;
 
-/// `atan2(y, x)` within an ulp or two of the library function and about twice as fast: the
+/// `atan2(y, x)` within 2 ε of the library function, without its special-case paths: the
 /// ratio of the smaller to the larger magnitude reduced about 0.5, 1 or 1.5 and the odd
 /// polynomial of fdlibm's `atan` (its coefficients and its split values of atan(0.5), atan(1),
 /// atan(1.5), π/2), then the octant restored. Zeros, infinities and NaN take the library path.
