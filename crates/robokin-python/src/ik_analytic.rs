@@ -80,13 +80,28 @@ fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
     Ok(c)
 }
 
+impl PyChain {
+    /// The chain's analytic solver, built once.
+    fn analytic(&self, py: Python<'_>) -> PyResult<&Analytic> {
+        // Reading the geometry runs under the panic guard like every kernel.
+        self.ik
+            .get_or_init(|| {
+                no_panic(|| Analytic::new(&self.chain)).unwrap_or_else(|msg| {
+                    Err(robokin::ModelError(format!(
+                        "internal error in robokin (please report it): {msg}"
+                    )))
+                })
+            })
+            .as_ref()
+            .map_err(|e| robokin_error(py, "ModelError", e.0.clone()))
+    }
+}
+
 #[pymethods]
 impl PyChain {
     /// The analytic family of this chain, or a ModelError saying why there is none.
     fn ik_family(&self, py: Python<'_>) -> PyResult<&'static str> {
-        Analytic::new(&self.chain)
-            .map(|a| a.family().name())
-            .map_err(|e| robokin_error(py, "ModelError", e.0))
+        self.analytic(py).map(|a| a.family().name())
     }
 
     /// The exact solutions of one pose, shape (k, n): the common call without a record.
@@ -97,8 +112,7 @@ impl PyChain {
         pose: &Bound<'py, PyAny>,
         limits: bool,
     ) -> PyResult<Arr<'py>> {
-        let solver =
-            Analytic::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))?;
+        let solver = self.analytic(py)?;
         let c = poses(pose)?;
         if !c.leading.is_empty() {
             return Err(input_error(
@@ -128,12 +142,10 @@ impl PyChain {
         poses_: &Bound<'py, PyAny>,
         limits: bool,
     ) -> PyResult<(Arr<'py>, usize, &'static str)> {
-        let solver =
-            Analytic::new(&self.chain).map_err(|e| robokin_error(py, "ModelError", e.0))?;
+        let solver = self.analytic(py)?;
         let c = poses(poses_)?;
         let (n, k) = (self.chain.n(), solver.max_solutions());
         let opts = Options { limits };
-        let solver = &solver;
         let arr = batch(
             py,
             &c,

@@ -336,6 +336,8 @@ struct PyChain {
     task: OnceLock<Task>,
     /// Generic ranks of the tasks asked for so far: each costs a dozen sample Jacobians.
     ranks: Mutex<HashMap<Vec<usize>, usize>>,
+    /// The analytic IK solver (or why there is none), read from the geometry at first use.
+    ik: OnceLock<Result<robokin::ik::analytic::Analytic, robokin::ModelError>>,
 }
 
 impl PyChain {
@@ -345,6 +347,7 @@ impl PyChain {
             chain,
             task: OnceLock::new(),
             ranks: Mutex::new(HashMap::new()),
+            ik: OnceLock::new(),
         })
     }
 

@@ -189,8 +189,9 @@ impl Default for Options {
 /// A chain's analytic solver: its geometry read once, then [`Analytic::solve`] per pose,
 /// which allocates nothing.
 #[derive(Clone, Debug)]
-pub struct Analytic<'a> {
-    chain: &'a Chain,
+pub struct Analytic {
+    /// The chain's own copy: a solver can be kept (cached) apart from the chain it came from.
+    chain: Chain,
     family: Family,
     n: usize,
     revolute: [bool; MAX_JOINTS],
@@ -344,10 +345,10 @@ impl Partial {
     }
 }
 
-impl<'a> Analytic<'a> {
+impl Analytic {
     /// Reads the chain's geometry and finds its family; a [`ModelError`] for an arm without
     /// a closed form here.
-    pub fn new(chain: &'a Chain) -> Result<Analytic<'a>, ModelError> {
+    pub fn new(chain: &Chain) -> Result<Analytic, ModelError> {
         let n = chain.n();
         let none = |why: String| {
             ModelError(format!(
@@ -362,7 +363,7 @@ impl<'a> Analytic<'a> {
             )));
         }
         let mut s = Analytic {
-            chain,
+            chain: chain.clone(),
             family: Family::Cartesian,
             n,
             revolute: [false; MAX_JOINTS],
@@ -982,7 +983,7 @@ impl<'a> Analytic<'a> {
                 (norm(dp) / self.length).max(norm(w)),
             )
         };
-        let mut size = error(&fk(self.chain, &q[..6])).1;
+        let mut size = error(&fk(&self.chain, &q[..6])).1;
         if size > REFINE_FROM {
             // A least-squares candidate of a branch without a solution: nothing to refine.
             return false;
@@ -991,7 +992,7 @@ impl<'a> Analytic<'a> {
             if size <= REFINED {
                 break;
             }
-            let f = jacobian_into(self.chain, &q[..6], Frame::Base, &mut jac);
+            let f = jacobian_into(&self.chain, &q[..6], Frame::Base, &mut jac);
             let (e, _) = error(&f);
             let d = svd(&jac, 6, 6);
             let cut = 1e-13 * d.s[0];
@@ -1003,7 +1004,7 @@ impl<'a> Analytic<'a> {
                 }
             }
             // A step along a nearly singular direction can overshoot: keep only improvements.
-            let after = error(&fk(self.chain, &next[..6])).1;
+            let after = error(&fk(&self.chain, &next[..6])).1;
             if after >= size {
                 break;
             }
@@ -1035,7 +1036,7 @@ impl<'a> Analytic<'a> {
     /// The pose error of `q` against `t`, split into the directions the (reduced) arm controls
     /// and the others: (task, off-task), lengths divided by the length scale.
     fn residual(&self, t: &Transform, q: &[f64]) -> (f64, f64) {
-        let f = fk(self.chain, q);
+        let f = fk(&self.chain, q);
         // The point compared: the wrist centre or a point on the roll axis, which the
         // orientation does not move; else the tool origin.
         let dp = if matches!(self.family, Family::Wrist | Family::Rrpr) {
@@ -1098,7 +1099,7 @@ const REFINE_FROM: f64 = 1e-6;
 
 /// Collects solutions: angles wrapped, limits applied, duplicates merged.
 struct Acc<'s, 'o> {
-    s: &'s Analytic<'s>,
+    s: &'s Analytic,
     opts: Options,
     out: &'o mut Solutions,
     target: &'o Transform,
