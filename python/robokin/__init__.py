@@ -9,6 +9,7 @@
 from . import models
 from .errors import Error, InputError, InputTypeError, InternalError, ModelError, TableError
 from .ik import IKResult
+from .ik_analytic import FreeMotion, IKBatch, IKSolutions
 from .links import Fixed, Joint, Prismatic, Revolute
 from .mechanism import Mechanism
 from .report import SingularityReport, format_matrix
@@ -19,7 +20,10 @@ __all__ = [
     "DHTable",
     "Error",
     "Fixed",
+    "FreeMotion",
+    "IKBatch",
     "IKResult",
+    "IKSolutions",
     "InputError",
     "InputTypeError",
     "InternalError",

@@ -25,6 +25,8 @@ use robokin::kinematics::{ee_velocity, fk, fk_all_into, jacobian_into, joint_tor
 use robokin::singularity::{self, Task};
 use robokin::{chain_from_dh, Chain, Convention, DhRow, Frame, Joint, JointKind, Transform};
 
+mod ik_analytic;
+
 /// Batches at least this large release the GIL.
 const GIL_FREE_MIN: usize = 64;
 
@@ -337,6 +339,8 @@ struct PyChain {
     task: OnceLock<Task>,
     /// Generic ranks of the tasks asked for so far: each costs a dozen sample Jacobians.
     ranks: Mutex<HashMap<Vec<usize>, usize>>,
+    /// The analytic IK solver (or why there is none), read from the geometry at first use.
+    ik: OnceLock<Result<robokin::ik::analytic::Analytic, robokin::ModelError>>,
 }
 
 impl PyChain {
@@ -346,6 +350,7 @@ impl PyChain {
             chain,
             task: OnceLock::new(),
             ranks: Mutex::new(HashMap::new()),
+            ik: OnceLock::new(),
         })
     }
 

@@ -1,3 +1,6 @@
-//! Inverse kinematics: which joint values reach a pose.
+//! Inverse kinematics: which joint values reach a pose, numerically ([`numeric`]) or, for the
+//! arm families with a closed form, every solution ([`analytic`], on [`subproblems`]).
 
+pub mod analytic;
 pub mod numeric;
+pub mod subproblems;
