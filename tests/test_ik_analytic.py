@@ -344,3 +344,15 @@ def test_bad_poses():
         robot.ik_all(np.stack([np.eye(4), T]))
     with pytest.raises(rk.InputTypeError):
         robot.ik_all("pose")
+
+
+def test_cli_ik_all(capsys):
+    from robokin.cli import main
+
+    assert main(["ik", "ur5", "--all", "--from-q", "0.1", "-1", "1", "0.5", "0.2", "0.3"]) == 0
+    out = capsys.readouterr().out
+    assert "8 solutions" in out and "0.100000, -1.000000,  1.000000,  0.500000" in out
+    assert main(["ik", "ur5", "--all", "--xyz", "5", "0", "0"]) == 1  # least squares only
+    assert "out of reach" in capsys.readouterr().out
+    assert main(["ik", "panda", "--all", "--from-q", "0", "0", "0", "-1", "0", "1", "0"]) == 2
+    assert "use the numeric solver" in capsys.readouterr().err

@@ -117,3 +117,17 @@ def test_inertia_choice_is_checked(elbow):
         elbow.lagrangian(inertia="guess")
     with pytest.raises(rk.ModelError, match="mass"):
         rk.models.load("planar_2r").symbolic().lagrangian(inertia="model")
+
+
+def test_cli_symbolic_dynamics(capsys):
+    from robokin.cli import main
+
+    assert main(["dynamics", "--symbolic", "planar_2r"]) == 0
+    out = capsys.readouterr().out
+    assert "I1 + I2 + lc1^2 m1 + m2 (l1^2 + 2 l1 lc2 c2 + lc2^2)" in out
+    assert "tau2 = " in out
+    assert main(["dynamics", "--symbolic", "planar_2r_parallelogram", "--json"]) == 0
+    data = __import__("json").loads(capsys.readouterr().out)["symbolic"]
+    assert data["mass_matrix"][0][1] == "(-l1*lc4*m4 + l2*lc3*m3)*cos(q1 - q2)"
+    assert main(["dynamics", "--symbolic", "planar_2r", "-p", "l9=1"]) == 2
+    assert "l9 is not a parameter" in capsys.readouterr().err

@@ -9,6 +9,7 @@ kinematics and dynamics of a zoo model or a table file, from the shell.
     robokin singularity --symbolic puma560      # q3 = …, q5 = 0 (wrist) …
     robokin ik ur5 --xyz 0.4 -0.2 0.5 --rpy pi 0 0
     robokin ik panda --from-q 0 -0.5 0 -2 0 1.5 0.8 --json
+    robokin ik ur5 --all --from-q 0.1 -1 1 0.5 0.2 0.3           # the eight solutions
     robokin dynamics puma560 --q 0 pi/4 -pi 0 pi/4 0 --qd 0.1 0 0 0 0 0 --all
     robokin models
 """
@@ -33,12 +34,13 @@ from .table import rpy_matrix
 DEFAULT_MODEL = "stanford_rrpr"
 
 
-def _load(spec: str, params: dict[str, float]) -> Robot:
+def _load(spec: str, params: dict[str, float], mechanisms: bool = False) -> Robot:
+    """The arm ``spec`` names (a zoo name or a file); a mechanism only when ``mechanisms``."""
     p = Path(spec)
     if p.suffix.lower() in (".dh", ".toml", ".txt", ".md") or p.is_file() or "/" in spec:
         return Robot.load(p, **params)
     model = models.load(spec, **params)
-    if not isinstance(model, Robot):
+    if not isinstance(model, Robot) and not mechanisms:
         raise ModelError(
             f"'{spec}' is a mechanism (bodies and their dynamics), not an arm these commands "
             "take; use it from Python: rk.models.load(name).symbolic()"
@@ -158,6 +160,21 @@ def cmd_report(robot: Robot, q: np.ndarray) -> dict:
     return {"text": text, "json": data}
 
 
+def _ik_all(robot: Robot, target: np.ndarray) -> dict:
+    """Every analytic solution of ``target`` (``robokin ik --all``); exit status 1 if none."""
+    sols = robot.ik_all(target, info=True)
+    head = f"{robot.name or 'robot'} ({robot.n} joints, {robot.joint_types})"
+    text = f"{head}\ntarget T =\n{format_matrix(target)}\n{sols}"
+    data = {
+        "target": target.tolist(),
+        "family": sols.family,
+        "q": sols.q.tolist(),
+        "exact": [bool(x) for x in sols.exact],
+        "free": [[str(f) for f in fs] for fs in sols.free],
+    }
+    return {"text": text, "json": data, "code": 0 if sols.exact.any() else 1}
+
+
 def cmd_symbolic(
     robot: Robot,
     command: str,
@@ -243,6 +260,8 @@ def ik_target(robot: Robot, args: argparse.Namespace) -> np.ndarray:
 
 def cmd_ik(robot: Robot, args: argparse.Namespace) -> dict:
     target = ik_target(robot, args)
+    if args.all:
+        return _ik_all(robot, target)
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
     r = robot.ik(target, q0, tol=args.tol, mask=args.mask, seed=args.seed)
     head = f"{robot.name or 'robot'} ({robot.n} joints, {robot.joint_types})"
@@ -288,6 +307,57 @@ def cmd_dynamics(
         text.append(f"{title} =\n{format_matrix(m)}")
         data[key] = m.tolist()
     return {"text": "\n".join(text), "json": data}
+
+
+def cmd_symbolic_dynamics(
+    model: object,
+    inertia: str = "symbols",
+    as_latex: bool = False,
+    substitute: dict[str, float] | None = None,
+) -> dict:
+    """The Euler–Lagrange equations of an arm (its links as bodies, inertial parameters as
+    symbols or the model's own) or of a mechanism, in the shorthand: D, C, g and τ = …;
+    ``substitute`` binds parameters by name (exactly)."""
+    from . import symbolic
+    from .symbolic.exact import exact
+
+    if isinstance(model, Robot):
+        lag = model.symbolic().lagrangian(inertia=inertia)
+        what = f"{model.name or 'robot'} ({model.joint_types})"
+    else:
+        lag = model.symbolic()  # a Mechanism
+        what = f"{getattr(model, 'name', None) or 'mechanism'} (mechanism)"
+    by_name = {p.name: p for p in lag.parameters}
+    unknown = sorted(set(substitute or {}) - set(by_name))
+    if unknown:
+        have = ", ".join(by_name) or "none"
+        raise Error(f"{', '.join(unknown)} is not a parameter here (the parameters: {have})")
+    values = {by_name[k]: exact(v) for k, v in (substitute or {}).items()}
+
+    def show(e: object) -> str:
+        e = e.subs(values) if values else e
+        return symbolic.latex(e) if as_latex else symbolic.text(e)
+
+    q = ", ".join(map(str, lag.coordinates))
+    parts = [
+        ("D (mass matrix)", lag.mass_matrix()),
+        ("C (Coriolis matrix, Christoffel form)", lag.coriolis_matrix()),
+        ("g (gravity vector)", lag.gravity_vector()),
+    ]
+    text = [f"{what}, Euler–Lagrange equations; coordinates {q}, D q̈ + C q̇ + g = τ"]
+    text += [f"{title} =\n{show(m)}" for title, m in parts]
+    eqs = lag.equations_of_motion()
+    text.append("equations of motion:")
+    text += [f"  {show(e.lhs)} = {show(e.rhs)}" for e in eqs]
+    data = {
+        "coordinates": [str(c) for c in lag.coordinates],
+        "mass_matrix": [[str(x) for x in row] for row in lag.mass_matrix().tolist()],
+        "coriolis_matrix": [[str(x) for x in row] for row in lag.coriolis_matrix().tolist()],
+        "gravity_vector": [str(x) for x in lag.gravity_vector()],
+        "equations": [{"lhs": str(e.lhs), "rhs": str(e.rhs)} for e in eqs],
+        "latex": [symbolic.latex(e) for e in eqs],
+    }
+    return {"text": "\n".join(text), "json": {"symbolic": data}}
 
 
 def cmd_models(args: argparse.Namespace) -> int:
@@ -376,6 +446,11 @@ def _parser() -> argparse.ArgumentParser:
     ikp.add_argument("--tol", type=float, default=1e-10, help="error tolerance (default 1e-10)")
     ikp.add_argument("--mask", help="rows to solve for, e.g. 'position', 'x y ωz' (default: auto)")
     ikp.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
+    ikp.add_argument(
+        "--all",
+        action="store_true",
+        help="every solution, analytically (arms with a closed form: UR, PUMA, SCARA, …)",
+    )
     ikp.add_argument("--param", "-p", action="append", default=[], metavar="NAME=VALUE")
     ikp.add_argument("--json", action="store_true", help="print JSON instead of text")
     dyn = sub.add_parser(
@@ -392,6 +467,13 @@ def _parser() -> argparse.ArgumentParser:
     ):
         dyn.add_argument(flag, action="store_true", help=f"also print {what}")
     dyn.add_argument("--all", action="store_true", help="print D, C and g too")
+    symbolic_flags(dyn)
+    dyn.add_argument(
+        "--inertia",
+        choices=("symbols", "model"),
+        default="symbols",
+        help="with --symbolic: inertial parameters as symbols (m1, lc1, I1, …) or the model's",
+    )
     mod = sub.add_parser("models", help="list the built-in models")
     mod.add_argument("--json", action="store_true")
     return p
@@ -427,16 +509,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, "symbolic", False):
             if args.q is not None:
                 raise Error("--symbolic works on the joint symbols; drop --q")
-            robot = _load(args.model, {})
-            out = cmd_symbolic(
-                robot,
-                args.command,
-                frame=getattr(args, "frame", "base"),
-                all_frames=getattr(args, "all", False),
-                task=getattr(args, "task", None),
-                substitute=params,
-                as_latex=args.latex,
-            )
+            robot = _load(args.model, {}, mechanisms=args.command == "dynamics")
+            if args.command == "dynamics":
+                out = cmd_symbolic_dynamics(robot, args.inertia, args.latex, params)
+            else:
+                out = cmd_symbolic(
+                    robot,
+                    args.command,
+                    frame=getattr(args, "frame", "base"),
+                    all_frames=getattr(args, "all", False),
+                    task=getattr(args, "task", None),
+                    substitute=params,
+                    as_latex=args.latex,
+                )
             q = None
         else:
             if getattr(args, "latex", False):
