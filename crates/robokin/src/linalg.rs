@@ -184,14 +184,16 @@ pub fn gram_volume(a: &mut [f64], m: usize, k: usize) -> f64 {
 /// Solves `A x = b` for a symmetric positive definite `n × n` matrix `A` (row-major in
 /// `a[..n n]`, its lower triangle overwritten by the Cholesky factor `L`, `A = L Lᵀ`); `b`
 /// becomes `x`. Returns false, with `b` unspecified, when `A` is not numerically positive
-/// definite (a pivot is not positive and finite). Allocates nothing.
-pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+/// definite: a pivot is not finite or not above `min_pivot` (0 accepts any positive one; a
+/// caller that knows its scale passes, say, 1e-14 times the largest diagonal entry).
+/// Allocates nothing.
+pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64], min_pivot: f64) -> bool {
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {
             d -= a[j * n + k] * a[j * n + k];
         }
-        if !(d > 0.0 && d.is_finite()) {
+        if !(d > min_pivot && d.is_finite()) {
             return false;
         }
         let d = d.sqrt();
@@ -314,12 +316,12 @@ mod tests {
         }
         let b: Vec<f64> = (0..n).map(|i| i as f64 - 1.5).collect();
         let (mut f, mut x) = (a.clone(), b.clone());
-        assert!(cholesky_solve(&mut f, n, &mut x));
+        assert!(cholesky_solve(&mut f, n, &mut x, 0.0));
         for i in 0..n {
             let ax: f64 = (0..n).map(|j| a[i * n + j] * x[j]).sum();
             assert!((ax - b[i]).abs() < 1e-13, "row {i}: {ax} vs {}", b[i]);
         }
         let mut indefinite = vec![1.0, 2.0, 2.0, 1.0];
-        assert!(!cholesky_solve(&mut indefinite, 2, &mut [1.0, 1.0]));
+        assert!(!cholesky_solve(&mut indefinite, 2, &mut [1.0, 1.0], 0.0));
     }
 }

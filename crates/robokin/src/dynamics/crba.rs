@@ -1,6 +1,7 @@
 //! The composite rigid-body algorithm, and forward dynamics by Cholesky of its result.
 
 use super::{dot6, Dynamics, Inertia, SingularMassMatrix, Workspace};
+use crate::linalg::cholesky_solve;
 use crate::spatial::Vec3;
 
 impl Dynamics<'_> {
@@ -48,48 +49,14 @@ impl Dynamics<'_> {
         ws.vecn = bias;
         let mut d = std::mem::take(&mut ws.mat);
         self.composite_into(ws, &mut d);
-        let solved = cholesky_solve(&mut d, n, &mut out[..n]);
+        // The largest diagonal entry sets the scale below which a pivot counts as zero.
+        let scale = (0..n).fold(0.0f64, |m, i| m.max(d[i * n + i]));
+        let solved = cholesky_solve(&mut d, n, &mut out[..n], 1e-14 * scale);
         ws.mat = d;
-        solved
-    }
-}
-
-/// Solves `A x = b` for symmetric positive definite `A` (row-major `n × n`, overwritten by its
-/// Cholesky factor), `b` overwritten by `x`.
-fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), SingularMassMatrix> {
-    // The largest diagonal entry sets the scale below which a pivot counts as zero.
-    let scale = (0..n).fold(0.0f64, |m, i| m.max(a[i * n + i]));
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
-        if d.is_nan() || d <= 1e-14 * scale {
-            return Err(SingularMassMatrix);
-        }
-        let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = s / d;
+        if solved {
+            Ok(())
+        } else {
+            Err(SingularMassMatrix)
         }
     }
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
-        }
-        b[i] = s / a[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * b[k];
-        }
-        b[i] = s / a[i * n + i];
-    }
-    Ok(())
 }

@@ -474,7 +474,7 @@ impl<'c> Solver<'c> {
                     self.h[i] = 0.0;
                 }
             }
-            if !cholesky_solve(&mut self.m, n, &mut self.h) {
+            if !cholesky_solve(&mut self.m, n, &mut self.h, 0.0) {
                 return false;
             }
             if pass == 0 {
@@ -530,7 +530,7 @@ impl<'c> Solver<'c> {
         for a in 0..m {
             self.jjt[a * m + a] += delta;
         }
-        if !cholesky_solve(&mut self.jjt[..m * m], m, &mut self.y[..m]) {
+        if !cholesky_solve(&mut self.jjt[..m * m], m, &mut self.y[..m], 0.0) {
             return false;
         }
         for (i, d) in self.null.iter_mut().enumerate() {
