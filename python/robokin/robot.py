@@ -453,15 +453,16 @@ class Robot:
         ``D`` includes each joint's reflected rotor inertia ``G² Jm``; ``wrench`` is the
         wrench ``F = [f; m]`` the tool exerts on the environment at the tool origin in base
         coordinates, so that its part of τ is :meth:`joint_torques` ``(q, F)``."""
-        # Arrays of one shape (the common case, checked cheaply) need no broadcasting.
-        if not (
-            type(q) is type(qd) is type(qdd) is np.ndarray and q.shape == qd.shape == qdd.shape
-        ):
-            q, qd, qdd = _broadcast_all(q, qd=qd, qdd=qdd)
-        if wrench is not None:
-            q, qd, qdd, wrench = _broadcast_all(q, qd=qd, qdd=qdd, wrench=wrench)
         g = gravity if gravity is GRAVITY else gravity_vector(gravity)
-        return self._chain.inverse_dynamics(q, qd, qdd, g, wrench)
+        try:  # arguments of one leading shape, the common case: straight to the core
+            return self._chain.inverse_dynamics(q, qd, qdd, g, wrench)
+        except InputError:
+            # Leading shapes that differ may broadcast; if not, the call raises again.
+            if wrench is None:
+                q, qd, qdd = _broadcast_all(q, qd=qd, qdd=qdd)
+            else:
+                q, qd, qdd, wrench = _broadcast_all(q, qd=qd, qdd=qdd, wrench=wrench)
+            return self._chain.inverse_dynamics(q, qd, qdd, g, wrench)
 
     def mass_matrix(self, q: ArrayLike) -> np.ndarray:
         """The joint-space inertia matrix ``D(q)`` (composite rigid-body algorithm), symmetric
@@ -472,9 +473,10 @@ class Robot:
         """``C(q, q̇)`` from the Christoffel symbols, ``C_kj = Σ_i c_ijk q̇_i`` with
         ``c_ijk = ½(∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)``, so that ``Ḋ − 2C`` is
         skew-symmetric and ``C q̇`` is the Coriolis and centrifugal torque, shape (..., n, n)."""
-        if not (type(q) is type(qd) is np.ndarray and q.shape == qd.shape):
-            q, qd = _broadcast(q, qd, "qd")
-        return self._chain.coriolis_matrix(q, qd)
+        try:
+            return self._chain.coriolis_matrix(q, qd)
+        except InputError:  # leading shapes that may broadcast, as in inverse_dynamics
+            return self._chain.coriolis_matrix(*_broadcast(q, qd, "qd"))
 
     def gravity_torque(self, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray:
         """``g(q) = ∂U/∂q``: the torques that hold the arm still, shape (..., n)."""
@@ -488,12 +490,11 @@ class Robot:
         """The joint accelerations ``q̈ = D⁻¹ (τ − C q̇ − g − B q̇ − Tc sign(q̇))`` (Cholesky of
         D), shape (..., n). Coulomb friction acts as a torque of size Tc against the motion
         (no sticking at q̇ = 0)."""
-        if not (
-            type(q) is type(qd) is type(tau) is np.ndarray and q.shape == qd.shape == tau.shape
-        ):
-            q, qd, tau = _broadcast_all(q, qd=qd, tau=tau)
         g = gravity if gravity is GRAVITY else gravity_vector(gravity)
-        return self._chain.forward_dynamics(q, qd, tau, g)
+        try:
+            return self._chain.forward_dynamics(q, qd, tau, g)
+        except InputError:  # leading shapes that may broadcast, as in inverse_dynamics
+            return self._chain.forward_dynamics(*_broadcast_all(q, qd=qd, tau=tau), g)
 
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray | float:
         """``T = ½ q̇ᵀ D(q) q̇`` (the rotors included), shape (...)."""
