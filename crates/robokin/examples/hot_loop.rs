@@ -1,19 +1,30 @@
 //! A fixed workload for instruction counting, which, unlike timing, is repeatable on a busy
 //! machine: `valgrind --tool=callgrind target/release/examples/hot_loop fk 20000` (or
-//! `jacobian`). Runs the UR5 kernel on `count` pseudo-random configurations and prints a checksum.
+//! `jacobian`, and on the UR5 with inertias `rnea`, `crba`, `coriolis`, `aba`). Runs the UR5
+//! kernel on `count` pseudo-random configurations and prints a checksum.
 
+use robokin::dynamics::{Dynamics, Workspace};
 use robokin::kinematics::{fk, jacobian_into};
 use robokin::Frame;
 
 #[path = "../benches/common/ur5.rs"]
 mod common;
-use common::ur5;
+use common::{ur5, ur5_inertial};
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let what = args.next().unwrap_or_else(|| "fk".into());
     let count: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(20_000);
     let chain = ur5();
+    let inertial = ur5_inertial();
+    let dynamics = Dynamics::new(&inertial).expect("the UR5 has inertial data");
+    let mut ws = Workspace::new(6);
+    let (qd, qdd, g) = (
+        [0.4, -0.3, 0.9, -1.1, 0.5, 0.7],
+        [1.0, -0.5, 0.3, 2.0, -1.5, 0.8],
+        [0.0, 0.0, -9.81],
+    );
+    let mut out = [0.0; 36];
     // Joint values spread over [−2π, 2π], as random configurations of a UR are.
     let q: Vec<f64> = (0..6 * count)
         .map(|i| ((i * 7919) % 12566) as f64 * 1e-3 - std::f64::consts::TAU)
@@ -26,6 +37,22 @@ fn main() {
             "jacobian" => {
                 jacobian_into(&chain, qk, Frame::Base, &mut j);
                 j[7]
+            }
+            "rnea" => {
+                dynamics.inverse_dynamics(&mut ws, qk, &qd, &qdd, g, None, &mut out);
+                out[1]
+            }
+            "crba" => {
+                dynamics.mass_matrix(&mut ws, qk, &mut out);
+                out[7]
+            }
+            "coriolis" => {
+                dynamics.coriolis_matrix(&mut ws, qk, &qd, &mut out);
+                out[7]
+            }
+            "aba" => {
+                let ok = dynamics.forward_dynamics(&mut ws, qk, &qd, &qdd, g, &mut out);
+                ok.map_or(f64::NAN, |()| out[1])
             }
             _ => fk(&chain, qk).p[0],
         };

@@ -1,6 +1,7 @@
 //! The UR5 (Universal Robots' published DH values) as a bare chain, shared by the criterion
 //! benchmark and the instruction-count workload.
 
+use robokin::model::LinkInertia;
 use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind, Transform};
 use std::f64::consts::FRAC_PI_2;
 
@@ -26,4 +27,31 @@ pub fn ur5() -> Chain {
         Transform::IDENTITY,
     )
     .expect("the UR5 table is valid")
+}
+
+/// The UR5 with Universal Robots' masses and centres of mass, each link's inertia that of a
+/// uniform ball of radius 5 cm about its centre of mass (as bench/bench_dynamics.py's).
+#[allow(dead_code)]
+pub fn ur5_inertial() -> Chain {
+    let mass = [3.7, 8.393, 2.33, 1.219, 1.219, 0.1879];
+    let com = [
+        [0.0, -0.02561, 0.00193],
+        [0.2125, 0.0, 0.11336],
+        [0.15, 0.0, 0.0265],
+        [0.0, -0.0018, 0.01634],
+        [0.0, 0.0018, 0.01634],
+        [0.0, 0.0, -0.001159],
+    ];
+    let links = (0..6)
+        .map(|i| {
+            let j = 0.4 * mass[i] * 0.05 * 0.05;
+            LinkInertia {
+                mass: Some(mass[i]),
+                com: Some(com[i]),
+                inertia: Some([[j, 0.0, 0.0], [0.0, j, 0.0], [0.0, 0.0, j]]),
+                ..LinkInertia::default()
+            }
+        })
+        .collect();
+    ur5().with_inertias(links).expect("the UR5's inertial data are valid")
 }
