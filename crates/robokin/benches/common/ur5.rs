@@ -53,5 +53,7 @@ pub fn ur5_inertial() -> Chain {
             }
         })
         .collect();
-    ur5().with_inertias(links).expect("the UR5's inertial data are valid")
+    ur5()
+        .with_inertias(links)
+        .expect("the UR5's inertial data are valid")
 }

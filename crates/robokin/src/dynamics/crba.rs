@@ -1,8 +1,11 @@
 //! The composite rigid-body algorithm, and forward dynamics by Cholesky of its result.
 
-use super::{dot6, Dynamics, Inertia, SingularMassMatrix, Workspace};
+use super::{
+    add6, axpy6, bottom, cross_motion, dot6, join, top, Dynamics, Inertia, SingularMassMatrix,
+    Vec6, Workspace,
+};
 use crate::linalg::cholesky_solve;
-use crate::spatial::Vec3;
+use crate::spatial::{add, cross, scale, Vec3};
 
 impl Dynamics<'_> {
     /// The joint-space mass matrix `D(q)` (rotor inertias on the diagonal), row-major into
@@ -41,12 +44,31 @@ impl Dynamics<'_> {
         out: &mut [f64],
     ) -> Result<(), SingularMassMatrix> {
         let n = self.n();
-        let mut bias = std::mem::take(&mut ws.vecn);
-        self.rnea(ws, q, Some(qd), None, gravity, None, true, &mut bias);
-        for ((o, t), b) in out[..n].iter_mut().zip(tau).zip(&bias) {
-            *o = t - b;
+        assert!(
+            tau.len() == n && qd.len() == n,
+            "q̇ and τ must fit the chain"
+        );
+        // One sweep serves the bias (the RNEA with q̈ = 0, in base coordinates where the
+        // sweep leaves the axes, velocities and inertias) and the CRBA: link `i`'s force is
+        // `I_i a_i + v_i ×* I_i v_i` with `a_i = Σ_{j ≤ i} (v_j × S_j) q̇_j − gravity`.
+        self.sweep(ws, q, Some(qd));
+        let mut a: Vec6 = join([0.0; 3], scale(gravity, -1.0));
+        for (l, &u) in ws.links.iter_mut().zip(qd) {
+            a = axpy6(&a, u, &cross_motion(&l.vel, &l.axis));
+            let (inertia, v) = (&l.inertia, &l.vel);
+            let h = inertia.apply(v);
+            let (w, lin) = (top(v), bottom(v));
+            let vxh = join(
+                add(cross(w, top(&h)), cross(lin, bottom(&h))),
+                cross(w, bottom(&h)),
+            );
+            l.force = add6(&inertia.apply(&a), &vxh);
         }
-        ws.vecn = bias;
+        let mut f: Vec6 = [0.0; 6];
+        for i in (0..n).rev() {
+            f = add6(&f, &ws.links[i].force);
+            out[i] = tau[i] - dot6(&ws.links[i].axis, &f) - self.friction(i, qd[i]);
+        }
         let mut d = std::mem::take(&mut ws.mat);
         self.composite_into(ws, &mut d);
         // The largest diagonal entry sets the scale below which a pivot counts as zero.

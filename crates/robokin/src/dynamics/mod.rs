@@ -5,7 +5,8 @@
 //! axis is the motion `S_i = (z_i, o_i × z_i)` (revolute) or `(0, z_i)` (prismatic), link `i`'s
 //! velocity `v_i = Σ_{j ≤ i} S_j q̇_j`, and `Ṡ_i = v_i × S_i`.
 //!
-//! - [`Dynamics::inverse_dynamics`]: the recursive Newton–Euler algorithm (RNEA), O(n).
+//! - [`Dynamics::inverse_dynamics`]: the recursive Newton–Euler algorithm (RNEA), O(n), the
+//!   one algorithm that works in each link's own frame instead (its inertia constant there).
 //! - [`Dynamics::mass_matrix`]: the composite rigid-body algorithm (CRBA),
 //!   `D_ij = S_iᵀ I^c_{max(i,j)} S_j` with `I^c_k = Σ_{b ≥ k} I_b`.
 //! - [`Dynamics::coriolis_matrix`]: the Christoffel-consistent factorisation of Echeandia &
@@ -150,20 +151,21 @@ impl Inertia {
     }
 }
 
-/// Preallocated scratch for the dynamics of chains of up to `n` joints (three allocations:
+/// Preallocated scratch for the dynamics of chains of up to `n` joints (two allocations:
 /// creating one costs about as much as an RNEA).
 #[derive(Clone, Debug)]
 pub struct Workspace {
     links: Vec<LinkScratch>,
     mat: Vec<f64>,
-    vecn: Vec<f64>,
 }
 
 /// Per link: joint axis, velocity, a force (or `Ṡ`), an inertia (the link's or a composite)
 /// and the composite Coriolis operator `B` (its blocks `B_ω` and `f`, see
-/// [`Dynamics::coriolis_matrix`]), all in base coordinates.
+/// [`Dynamics::coriolis_matrix`]), all in base coordinates; or, for the RNEA, the force in the
+/// link's own frame and that frame in its parent's.
 #[derive(Clone, Copy, Debug, Default)]
 struct LinkScratch {
+    local: crate::spatial::Transform,
     axis: Vec6,
     vel: Vec6,
     force: Vec6,
@@ -177,7 +179,6 @@ impl Workspace {
         Workspace {
             links: vec![LinkScratch::default(); n],
             mat: vec![0.0; n * n],
-            vecn: vec![0.0; n],
         }
     }
 

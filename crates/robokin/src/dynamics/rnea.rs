@@ -1,11 +1,8 @@
 //! The recursive Newton–Euler algorithm in base coordinates.
 
-use super::{
-    add6, axpy6, bottom, cross_motion, dot6, join, mat3_apply, top, Dynamics, Inertia, Vec6,
-    Workspace,
-};
+use super::{add6, bottom, dot6, join, mat3_apply, top, Dynamics, Vec6, Workspace};
 use crate::model::JointKind;
-use crate::spatial::{add, cross, scale, Vec3};
+use crate::spatial::{add, cross, scale, sub, Vec3};
 
 impl Dynamics<'_> {
     /// `τ = D q̈ + C q̇ + g + τ_f + Jᵀ F` into `out[..n]`: the joint torques (forces, for
@@ -22,7 +19,7 @@ impl Dynamics<'_> {
         wrench: Option<&[f64; 6]>,
         out: &mut [f64],
     ) {
-        self.rnea(ws, q, Some(qd), Some(qdd), gravity, wrench, false, out);
+        self.rnea(ws, q, Some(qd), Some(qdd), gravity, wrench, out);
     }
 
     /// `g(q)`: the torques that hold the arm still under `gravity`, into `out[..n]`. Only the
@@ -49,14 +46,14 @@ impl Dynamics<'_> {
         }
     }
 
-    /// RNEA with `q̇ = 0` and/or `q̈ = 0` where `None`. The forward pass carries the spatial
-    /// velocities and accelerations (the base accelerating by `−gravity` stands for gravity);
-    /// each link's force is found from its centre of mass, Newton–Euler style, which costs half
-    /// as much as forming its spatial inertia in base coordinates:
-    /// `F = m a_c`, `a_c = a_o + ω̇ × c + ω × (v_o + ω × c)`, `n = R (I ω̇' + ω' × I ω') + c × F`
-    /// (`ω' = Rᵀ ω` in the link's frame, where its inertia `I` is constant). The backward pass
-    /// sums the forces from the tip. With `keep_inertias` the links' spatial inertias stay in
-    /// the workspace for [`Dynamics::composite_into`], as after a sweep.
+    /// RNEA with `q̇ = 0` and/or `q̈ = 0` where `None`, each link in its own moving frame
+    /// (Featherstone's formulation), where its inertia is constant and the joint's motion is
+    /// the unit z motion, so that nothing is rotated into the base. The forward pass carries
+    /// the spatial velocity `(ω, v)` and acceleration `(ω̇, v̇)` from frame to frame (the base
+    /// accelerating by `−gravity` stands for gravity); each link's force is found from its
+    /// centre of mass `c`, Newton–Euler style, which is cheaper than applying its spatial
+    /// inertia: `F = m a_c`, `a_c = v̇ + ω̇ × c + ω × (v + ω × c)`, `n = I ω̇ + ω × I ω + c × F`.
+    /// The backward pass sums the forces from the tip, frame to frame.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn rnea(
         &self,
@@ -66,7 +63,6 @@ impl Dynamics<'_> {
         qdd: Option<&[f64]>,
         gravity: Vec3,
         wrench: Option<&[f64; 6]>,
-        keep_inertias: bool,
         out: &mut [f64],
     ) {
         let n = self.n();
@@ -74,50 +70,61 @@ impl Dynamics<'_> {
             q.len() == n && ws.joints() == n,
             "q and the workspace must fit the chain"
         );
-        let mut t = *self.chain.base();
-        let mut v: Vec6 = [0.0; 6];
-        let mut a: Vec6 = join([0.0; 3], [-gravity[0], -gravity[1], -gravity[2]]);
+        let joints = self.chain.joints();
+        let (mut w, mut v, mut wd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        let mut vd = self.chain.base().rotate_inv(scale(gravity, -1.0));
         for (i, b) in self.bodies.iter().enumerate() {
-            t = self.chain.moved(i, &t, q[i]);
-            let z = t.z_axis();
-            let s = match self.chain.joints()[i].kind {
-                JointKind::Revolute => join(z, cross(t.p, z)),
-                JointKind::Prismatic => join([0.0; 3], z),
-            };
+            let x = self.chain.local(i, q[i]);
+            // Into frame i: ω' = Rᵀ ω, v' = Rᵀ (v + ω × p).
+            (v, w) = (x.rotate_inv(add(v, cross(w, x.p))), x.rotate_inv(w));
+            (vd, wd) = (x.rotate_inv(add(vd, cross(wd, x.p))), x.rotate_inv(wd));
+            let prismatic = joints[i].kind == JointKind::Prismatic;
             if let Some(qdd) = qdd {
-                a = axpy6(&a, qdd[i], &s);
+                if prismatic {
+                    vd[2] += qdd[i];
+                } else {
+                    wd[2] += qdd[i];
+                }
             }
             if let Some(qd) = qd {
-                v = axpy6(&v, qd[i], &s);
-                a = axpy6(&a, qd[i], &cross_motion(&v, &s));
+                // The velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇ for
+                // a revolute joint, (0, ω × z) q̇ for a prismatic one.
+                let u = qd[i];
+                if prismatic {
+                    vd = add(vd, [u * w[1], -u * w[0], 0.0]);
+                    v[2] += u;
+                } else {
+                    wd = add(wd, [u * w[1], -u * w[0], 0.0]);
+                    vd = add(vd, [u * v[1], -u * v[0], 0.0]);
+                    w[2] += u;
+                }
             }
-            let c = add(t.rotate(b.com), t.p);
-            let (w, wd) = (top(&v), top(&a));
-            let vc = add(bottom(&v), cross(w, c));
-            let ac = add(add(bottom(&a), cross(wd, c)), cross(w, vc));
+            let c = b.com;
+            let vc = add(v, cross(w, c));
+            let ac = add(add(vd, cross(wd, c)), cross(w, vc));
             let f = scale(ac, b.mass);
-            let (wl, al) = (t.rotate_inv(w), t.rotate_inv(wd));
-            let (iw, ia) = (mat3_apply(&b.inertia, wl), mat3_apply(&b.inertia, al));
-            let nc = t.rotate(add(ia, cross(wl, iw)));
+            let (iw, ia) = (mat3_apply(&b.inertia, w), mat3_apply(&b.inertia, wd));
             let l = &mut ws.links[i];
-            l.axis = s;
-            l.force = join(add(nc, cross(c, f)), f);
-            if keep_inertias {
-                l.inertia = Inertia::of(b, &t);
-            }
+            l.local = x;
+            l.force = join(add(add(ia, cross(w, iw)), cross(c, f)), f);
         }
-        let tool = t;
         let mut f: Vec6 = match wrench {
-            Some(w) => {
-                let p = tool.compose(self.chain.last_step()).p;
-                let (lin, ang) = ([w[0], w[1], w[2]], [w[3], w[4], w[5]]);
-                join(add(ang, cross(p, lin)), lin)
+            Some(wr) if n > 0 => {
+                // The wrench about the last moving frame's origin, in its coordinates.
+                let t = (0..n).fold(*self.chain.base(), |t, i| self.chain.moved(i, &t, q[i]));
+                let p = sub(t.compose(self.chain.last_step()).p, t.p);
+                let (lin, ang) = ([wr[0], wr[1], wr[2]], [wr[3], wr[4], wr[5]]);
+                join(t.rotate_inv(add(ang, cross(p, lin))), t.rotate_inv(lin))
             }
-            None => [0.0; 6],
+            _ => [0.0; 6],
         };
         for i in (0..n).rev() {
-            f = add6(&f, &ws.links[i].force);
-            let mut tau = dot6(&ws.links[i].axis, &f);
+            let l = &ws.links[i];
+            f = add6(&f, &l.force);
+            let mut tau = match joints[i].kind {
+                JointKind::Revolute => f[2],
+                JointKind::Prismatic => f[5],
+            };
             if let Some(qdd) = qdd {
                 tau += self.bodies[i].armature * qdd[i];
             }
@@ -125,6 +132,10 @@ impl Dynamics<'_> {
                 tau += self.friction(i, qd[i]);
             }
             out[i] = tau;
+            // Into frame i − 1: f' = R f, n' = R n + p × f'.
+            let x = &l.local;
+            let lin = x.rotate(bottom(&f));
+            f = join(add(x.rotate(top(&f)), cross(x.p, lin)), lin);
         }
     }
 }

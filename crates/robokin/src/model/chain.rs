@@ -283,6 +283,30 @@ impl Chain {
         }
     }
 
+    /// Joint `i`'s moving frame in joint `i − 1`'s (or the base's) coordinates: the factor
+    /// [`Chain::moved`] multiplies by, for algorithms that work in each link's own frame.
+    #[inline(always)]
+    pub fn local(&self, i: usize, q: f64) -> Transform {
+        let j = &self.joints[i];
+        let x = q + j.offset;
+        match (&self.steps[i], j.kind) {
+            // Tx(a) Rx(α) Tz(d) Rz(x), written out.
+            (Step::Dh { a, ca, sa, d }, JointKind::Revolute) => {
+                let (s, c) = crate::spatial::sin_cos(x);
+                Transform {
+                    r: [[c, -s, 0.0], [ca * s, ca * c, -sa], [sa * s, sa * c, *ca]],
+                    p: [*a, -sa * d, ca * d],
+                }
+            }
+            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => Transform {
+                r: [[1.0, 0.0, 0.0], [0.0, *ca, -sa], [0.0, *sa, *ca]],
+                p: [*a, -sa * (d + x), ca * (d + x)],
+            },
+            (Step::General(t), JointKind::Revolute) => t.then_rot_z(x),
+            (Step::General(t), JointKind::Prismatic) => t.then_trans_z(x),
+        }
+    }
+
     /// From the last moving frame (or the base) to the tool.
     #[inline]
     pub fn last_step(&self) -> &Transform {
