@@ -8,6 +8,15 @@ impl Dynamics<'_> {
     /// `τ = D q̈ + C q̇ + g + τ_f + Jᵀ F` into `out[..n]`: the joint torques (forces, for
     /// prismatic joints) that produce `q̈` at `(q, q̇)` under `gravity` while the tool exerts
     /// `wrench = [f; m]` (base coordinates, at the tool origin) on the environment.
+    ///
+    /// The RNEA in each link's own moving frame (Featherstone's formulation), where its
+    /// inertia is constant and the joint's motion is the unit z motion, so that nothing is
+    /// rotated into the base. The forward pass carries the spatial velocity `(ω, v)` and
+    /// acceleration `(ω̇, v̇)` from frame to frame (the base accelerating by `−gravity` stands
+    /// for gravity); each link's force is found from its centre of mass `c`, Newton–Euler
+    /// style, which is cheaper than applying its spatial inertia: `F = m a_c`,
+    /// `a_c = v̇ + ω̇ × c + ω × (v + ω × c)`, `n = I ω̇ + ω × I ω + c × F`. The backward pass
+    /// sums the forces from the tip, frame to frame.
     #[allow(clippy::too_many_arguments)]
     pub fn inverse_dynamics(
         &self,
@@ -19,56 +28,10 @@ impl Dynamics<'_> {
         wrench: Option<&[f64; 6]>,
         out: &mut [f64],
     ) {
-        self.rnea(ws, q, Some(qd), Some(qdd), gravity, wrench, out);
-    }
-
-    /// `g(q)`: the torques that hold the arm still under `gravity`, into `out[..n]`. Only the
-    /// centres of mass are needed: link `b` needs the force `(−m_b c_b × g, −m_b g)`.
-    pub fn gravity_torque(&self, ws: &mut Workspace, q: &[f64], gravity: Vec3, out: &mut [f64]) {
-        let n = self.n();
-        assert_eq!(q.len(), n, "q must have one value per joint");
-        let mut t = *self.chain.base();
-        for (i, b) in self.bodies.iter().enumerate() {
-            t = self.chain.moved(i, &t, q[i]);
-            let z = t.z_axis();
-            ws.links[i].axis = match self.chain.joints()[i].kind {
-                JointKind::Revolute => join(z, cross(t.p, z)),
-                JointKind::Prismatic => join([0.0; 3], z),
-            };
-            let c = add(t.rotate(b.com), t.p);
-            let mg = scale(gravity, -b.mass);
-            ws.links[i].force = join(cross(c, mg), mg);
-        }
-        let mut f = [0.0; 6];
-        for i in (0..n).rev() {
-            f = add6(&f, &ws.links[i].force);
-            out[i] = dot6(&ws.links[i].axis, &f);
-        }
-    }
-
-    /// RNEA with `q̇ = 0` and/or `q̈ = 0` where `None`, each link in its own moving frame
-    /// (Featherstone's formulation), where its inertia is constant and the joint's motion is
-    /// the unit z motion, so that nothing is rotated into the base. The forward pass carries
-    /// the spatial velocity `(ω, v)` and acceleration `(ω̇, v̇)` from frame to frame (the base
-    /// accelerating by `−gravity` stands for gravity); each link's force is found from its
-    /// centre of mass `c`, Newton–Euler style, which is cheaper than applying its spatial
-    /// inertia: `F = m a_c`, `a_c = v̇ + ω̇ × c + ω × (v + ω × c)`, `n = I ω̇ + ω × I ω + c × F`.
-    /// The backward pass sums the forces from the tip, frame to frame.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn rnea(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        qd: Option<&[f64]>,
-        qdd: Option<&[f64]>,
-        gravity: Vec3,
-        wrench: Option<&[f64; 6]>,
-        out: &mut [f64],
-    ) {
         let n = self.n();
         assert!(
-            q.len() == n && ws.joints() == n,
-            "q and the workspace must fit the chain"
+            q.len() == n && qd.len() == n && qdd.len() == n && ws.joints() == n,
+            "q, q̇, q̈ and the workspace must fit the chain"
         );
         let joints = self.chain.joints();
         let (mut w, mut v, mut wd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
@@ -79,25 +42,16 @@ impl Dynamics<'_> {
             (v, w) = (x.rotate_inv(add(v, cross(w, x.p))), x.rotate_inv(w));
             (vd, wd) = (x.rotate_inv(add(vd, cross(wd, x.p))), x.rotate_inv(wd));
             let prismatic = joints[i].kind == JointKind::Prismatic;
-            if let Some(qdd) = qdd {
-                if prismatic {
-                    vd[2] += qdd[i];
-                } else {
-                    wd[2] += qdd[i];
-                }
-            }
-            if let Some(qd) = qd {
-                // The velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇ for
-                // a revolute joint, (0, ω × z) q̇ for a prismatic one.
-                let u = qd[i];
-                if prismatic {
-                    vd = add(vd, [u * w[1], -u * w[0], 0.0]);
-                    v[2] += u;
-                } else {
-                    wd = add(wd, [u * w[1], -u * w[0], 0.0]);
-                    vd = add(vd, [u * v[1], -u * v[0], 0.0]);
-                    w[2] += u;
-                }
+            // S q̈ and the velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇
+            // for a revolute joint, (0, ω × z) q̇ for a prismatic one.
+            let u = qd[i];
+            if prismatic {
+                vd = add(vd, [u * w[1], -u * w[0], qdd[i]]);
+                v[2] += u;
+            } else {
+                wd = add(wd, [u * w[1], -u * w[0], qdd[i]]);
+                vd = add(vd, [u * v[1], -u * v[0], 0.0]);
+                w[2] += u;
             }
             let c = b.com;
             let vc = add(v, cross(w, c));
@@ -121,21 +75,39 @@ impl Dynamics<'_> {
         for i in (0..n).rev() {
             let l = &ws.links[i];
             f = add6(&f, &l.force);
-            let mut tau = match joints[i].kind {
+            let along = match joints[i].kind {
                 JointKind::Revolute => f[2],
                 JointKind::Prismatic => f[5],
             };
-            if let Some(qdd) = qdd {
-                tau += self.bodies[i].armature * qdd[i];
-            }
-            if let Some(qd) = qd {
-                tau += self.friction(i, qd[i]);
-            }
-            out[i] = tau;
+            out[i] = along + self.bodies[i].armature * qdd[i] + self.friction(i, qd[i]);
             // Into frame i − 1: f' = R f, n' = R n + p × f'.
             let x = &l.local;
             let lin = x.rotate(bottom(&f));
             f = join(add(x.rotate(top(&f)), cross(x.p, lin)), lin);
+        }
+    }
+
+    /// `g(q)`: the torques that hold the arm still under `gravity`, into `out[..n]`. Only the
+    /// centres of mass are needed: link `b` needs the force `(−m_b c_b × g, −m_b g)`.
+    pub fn gravity_torque(&self, ws: &mut Workspace, q: &[f64], gravity: Vec3, out: &mut [f64]) {
+        let n = self.n();
+        assert_eq!(q.len(), n, "q must have one value per joint");
+        let mut t = *self.chain.base();
+        for (i, b) in self.bodies.iter().enumerate() {
+            t = self.chain.moved(i, &t, q[i]);
+            let z = t.z_axis();
+            ws.links[i].axis = match self.chain.joints()[i].kind {
+                JointKind::Revolute => join(z, cross(t.p, z)),
+                JointKind::Prismatic => join([0.0; 3], z),
+            };
+            let c = add(t.rotate(b.com), t.p);
+            let mg = scale(gravity, -b.mass);
+            ws.links[i].force = join(cross(c, mg), mg);
+        }
+        let mut f = [0.0; 6];
+        for i in (0..n).rev() {
+            f = add6(&f, &ws.links[i].force);
+            out[i] = dot6(&ws.links[i].axis, &f);
         }
     }
 }
