@@ -104,7 +104,7 @@ impl PyChain {
         let c = self.q(q)?;
         let n = self.chain.n();
         let qd = match qd {
-            Some(qd) => Some(self.paired(&c, qd, "qd", n, &self.what())?),
+            Some(qd) => Some(self.paired(&c, qd, "qd", n, self.what())?),
             None => None,
         };
         let qds = qd.as_ref().map(|d| &*d.data);
@@ -181,8 +181,8 @@ impl PyChain {
         let dy = self.dynamics(py)?;
         let c = self.q(q)?;
         let n = self.chain.n();
-        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
-        let qdd = self.paired(&c, qdd, "qdd", n, &self.what())?;
+        let qd = self.paired(&c, qd, "qd", n, self.what())?;
+        let qdd = self.paired(&c, qdd, "qdd", n, self.what())?;
         let w = match wrench {
             Some(w) if !w.is_none() => {
                 Some(self.paired(&c, w, "wrench", 6, "[fx, fy, fz, mx, my, mz]")?)
@@ -261,8 +261,8 @@ impl PyChain {
         let dy = self.dynamics(py)?;
         let c = self.q(q)?;
         let n = self.chain.n();
-        let qd = self.paired(&c, qd, "qd", n, &self.what())?;
-        let tau = self.paired(&c, tau, "tau", n, &self.what())?;
+        let qd = self.paired(&c, qd, "qd", n, self.what())?;
+        let tau = self.paired(&c, tau, "tau", n, self.what())?;
         let (qds, taus) = (&*qd.data, &*tau.data);
         let bad = AtomicUsize::new(usize::MAX);
         let out = batch(
@@ -344,7 +344,7 @@ impl PyChain {
                 ),
             ));
         }
-        let v = super::configs(qd0, n, "qd0", &self.what())?;
+        let v = super::configs(qd0, n, "qd0", self.what())?;
         if !v.leading.is_empty() {
             return Err(input_error(
                 py,
@@ -362,7 +362,7 @@ impl PyChain {
                 let (va, vs) = output(py, &[], &[n]);
                 vs.copy_from_slice(qd);
                 let r = tau.call1((t, qa, va))?;
-                let got = super::configs(&r, n, "tau(t, q, qd)", &what)?;
+                let got = super::configs(&r, n, "tau(t, q, qd)", what)?;
                 if !got.leading.is_empty() {
                     return Err(input_error(
                         py,
@@ -374,7 +374,7 @@ impl PyChain {
             };
             no_panic(|| rk4(&dy, &mut ws, &q0, &qd0, t_span, dt, gravity, call))
         } else {
-            let t = super::configs(tau, n, "tau", &self.what())?;
+            let t = super::configs(tau, n, "tau", self.what())?;
             if !t.leading.is_empty() {
                 return Err(input_error(
                     py,

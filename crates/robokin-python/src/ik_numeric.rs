@@ -96,7 +96,7 @@ impl PyChain {
             }
         }
         let q0 = match q0 {
-            Some(q) if !q.is_none() => Some(self.paired(&c, q, "q0", n, &self.what())?),
+            Some(q) if !q.is_none() => Some(self.paired(&c, q, "q0", n, self.what())?),
             _ => None,
         };
         let rows: Vec<usize> = (0..6).filter(|&r| weights[r] > 0.0).collect();

@@ -98,6 +98,18 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py,
     Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
 }
 
+/// "One value per joint" of a robot of this many joints, for error messages.
+#[derive(Clone, Copy)]
+struct PerJoint(usize);
+
+impl std::fmt::Display for PerJoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0;
+        let s = if n == 1 { "" } else { "s" };
+        write!(f, "one value per joint; the robot has {n} joint{s}")
+    }
+}
+
 /// Joint values checked against the robot: shape `(..., n)`, all finite.
 struct Configs<'py> {
     _arr: Bound<'py, PyArrayDyn<f64>>,
@@ -106,11 +118,13 @@ struct Configs<'py> {
     count: usize,
 }
 
+/// `what` describes the values for an error message; it is formatted only then (a message
+/// built per call costs about a tenth of a dynamics call).
 fn configs<'py>(
     obj: &Bound<'py, PyAny>,
     n: usize,
     name: &str,
-    what: &str,
+    what: impl std::fmt::Display,
 ) -> PyResult<Configs<'py>> {
     let py = obj.py();
     let arr = as_f64_array(obj, name)?;
@@ -354,16 +368,12 @@ impl PyChain {
         })
     }
 
-    fn what(&self) -> String {
-        let n = self.chain.n();
-        format!(
-            "one value per joint; the robot has {n} joint{}",
-            if n == 1 { "" } else { "s" }
-        )
+    fn what(&self) -> PerJoint {
+        PerJoint(self.chain.n())
     }
 
     fn q<'py>(&self, q: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
-        configs(q, self.chain.n(), "q", &self.what())
+        configs(q, self.chain.n(), "q", self.what())
     }
 
     /// A second per-configuration argument whose leading shape must equal q's.
@@ -373,7 +383,7 @@ impl PyChain {
         obj: &Bound<'py, PyAny>,
         name: &str,
         len: usize,
-        what: &str,
+        what: impl std::fmt::Display,
     ) -> PyResult<Configs<'py>> {
         let other = configs(obj, len, name, what)?;
         if other.leading != c.leading {
@@ -594,7 +604,7 @@ impl PyChain {
         let frame = parse_frame(frame)?;
         let c = self.q(q)?;
         let (chain, n) = (&self.chain, self.chain.n());
-        let d = self.paired(&c, qd, "qd", n, &self.what())?;
+        let d = self.paired(&c, qd, "qd", n, self.what())?;
         let qds = &*d.data;
         batch(
             py,
