@@ -17,6 +17,7 @@ impl Dynamics<'_> {
     /// `C(q, q̇)` with `C_kj = Σ_i c_ijk q̇_i`, row-major into `out[..n²]`:
     /// `C_ij = S_iᵀ (I^c_m Ṡ_j + B^c_m S_j)`, `m = max(i, j)`, where `I^c_m` and `B^c_m` sum
     /// the links' `I_b` and `B(I_b, v_b)` from link `m` to the tip.
+    #[inline]
     pub fn coriolis_matrix(&self, ws: &mut Workspace, q: &[f64], qd: &[f64], out: &mut [f64]) {
         let n = self.n();
         self.sweep(ws, q, Some(qd));

@@ -10,6 +10,7 @@ use crate::spatial::{add, cross, scale, Vec3};
 impl Dynamics<'_> {
     /// The joint-space mass matrix `D(q)` (rotor inertias on the diagonal), row-major into
     /// `out[..n²]`.
+    #[inline]
     pub fn mass_matrix(&self, ws: &mut Workspace, q: &[f64], out: &mut [f64]) {
         self.sweep(ws, q, None);
         self.composite_into(ws, out);
@@ -34,6 +35,7 @@ impl Dynamics<'_> {
     }
 
     /// `q̈ = D⁻¹ (τ − C q̇ − g − τ_f)` into `out[..n]`.
+    #[inline]
     pub fn forward_dynamics(
         &self,
         ws: &mut Workspace,

@@ -18,6 +18,7 @@ impl Dynamics<'_> {
     /// `a_c = v̇ + ω̇ × c + ω × (v + ω × c)`, `n = I ω̇ + ω × I ω + c × F`. The backward pass
     /// sums the forces from the tip, frame to frame.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn inverse_dynamics(
         &self,
         ws: &mut Workspace,
