@@ -165,7 +165,7 @@ pub struct Workspace {
 /// link's own frame and that frame in its parent's.
 #[derive(Clone, Copy, Debug, Default)]
 struct LinkScratch {
-    local: crate::spatial::Transform,
+    local: crate::model::Local,
     axis: Vec6,
     vel: Vec6,
     force: Vec6,

@@ -40,8 +40,9 @@ impl Dynamics<'_> {
         for (i, b) in self.bodies.iter().enumerate() {
             let x = self.chain.local(i, q[i]);
             // Into frame i: ω' = Rᵀ ω, v' = Rᵀ (v + ω × p).
-            (v, w) = (x.rotate_inv(add(v, cross(w, x.p))), x.rotate_inv(w));
-            (vd, wd) = (x.rotate_inv(add(vd, cross(wd, x.p))), x.rotate_inv(wd));
+            let p = x.p();
+            (v, w) = (x.rotate_inv(add(v, cross(w, p))), x.rotate_inv(w));
+            (vd, wd) = (x.rotate_inv(add(vd, cross(wd, p))), x.rotate_inv(wd));
             let prismatic = joints[i].kind == JointKind::Prismatic;
             // S q̈ and the velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇
             // for a revolute joint, (0, ω × z) q̇ for a prismatic one.
@@ -84,7 +85,7 @@ impl Dynamics<'_> {
             // Into frame i − 1: f' = R f, n' = R n + p × f'.
             let x = &l.local;
             let lin = x.rotate(bottom(&f));
-            f = join(add(x.rotate(top(&f)), cross(x.p, lin)), lin);
+            f = join(add(x.rotate(top(&f)), cross(x.p(), lin)), lin);
         }
     }
 

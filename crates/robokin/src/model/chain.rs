@@ -286,24 +286,29 @@ impl Chain {
     /// Joint `i`'s moving frame in joint `i − 1`'s (or the base's) coordinates: the factor
     /// [`Chain::moved`] multiplies by, for algorithms that work in each link's own frame.
     #[inline(always)]
-    pub fn local(&self, i: usize, q: f64) -> Transform {
+    pub fn local(&self, i: usize, q: f64) -> Local {
         let j = &self.joints[i];
         let x = q + j.offset;
         match (&self.steps[i], j.kind) {
-            // Tx(a) Rx(α) Tz(d) Rz(x), written out.
             (Step::Dh { a, ca, sa, d }, JointKind::Revolute) => {
                 let (s, c) = crate::spatial::sin_cos(x);
-                Transform {
-                    r: [[c, -s, 0.0], [ca * s, ca * c, -sa], [sa * s, sa * c, *ca]],
+                Local::Dh {
+                    c,
+                    s,
+                    ca: *ca,
+                    sa: *sa,
                     p: [*a, -sa * d, ca * d],
                 }
             }
-            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => Transform {
-                r: [[1.0, 0.0, 0.0], [0.0, *ca, -sa], [0.0, *sa, *ca]],
+            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => Local::Dh {
+                c: 1.0,
+                s: 0.0,
+                ca: *ca,
+                sa: *sa,
                 p: [*a, -sa * (d + x), ca * (d + x)],
             },
-            (Step::General(t), JointKind::Revolute) => t.then_rot_z(x),
-            (Step::General(t), JointKind::Prismatic) => t.then_trans_z(x),
+            (Step::General(t), JointKind::Revolute) => Local::General(t.then_rot_z(x)),
+            (Step::General(t), JointKind::Prismatic) => Local::General(t.then_trans_z(x)),
         }
     }
 
@@ -333,5 +338,62 @@ impl Chain {
     /// The joint letters, e.g. `"RRPR"`.
     pub fn joint_types(&self) -> String {
         self.joints.iter().map(|j| j.kind.letter()).collect()
+    }
+}
+
+/// A joint's moving frame in its parent's (see [`Chain::local`]): after a DH step
+/// `Tx(a) Rx(α) Tz(d)` the rotation is `Rx(α) Rz(θ)`, which turns a vector in 12 operations
+/// instead of a general product's 15.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Local {
+    /// `R = Rx(α) Rz(θ)` with `c, s = cos θ, sin θ`, `ca, sa = cos α, sin α`; origin `p`.
+    Dh {
+        c: f64,
+        s: f64,
+        ca: f64,
+        sa: f64,
+        p: Vec3,
+    },
+    General(Transform),
+}
+
+impl Default for Local {
+    fn default() -> Self {
+        Local::General(Transform::IDENTITY)
+    }
+}
+
+impl Local {
+    /// The frame's origin in the parent's coordinates.
+    #[inline(always)]
+    pub fn p(&self) -> Vec3 {
+        match self {
+            Local::Dh { p, .. } => *p,
+            Local::General(t) => t.p,
+        }
+    }
+
+    /// `R v`: a vector of this frame in the parent's coordinates.
+    #[inline(always)]
+    pub fn rotate(&self, v: Vec3) -> Vec3 {
+        match self {
+            Local::Dh { c, s, ca, sa, .. } => {
+                let (x, y) = (c * v[0] - s * v[1], s * v[0] + c * v[1]);
+                [x, ca * y - sa * v[2], sa * y + ca * v[2]]
+            }
+            Local::General(t) => t.rotate(v),
+        }
+    }
+
+    /// `Rᵀ v`: a vector of the parent in this frame's coordinates.
+    #[inline(always)]
+    pub fn rotate_inv(&self, v: Vec3) -> Vec3 {
+        match self {
+            Local::Dh { c, s, ca, sa, .. } => {
+                let (y, z) = (ca * v[1] + sa * v[2], ca * v[2] - sa * v[1]);
+                [c * v[0] + s * y, c * y - s * v[0], z]
+            }
+            Local::General(t) => t.rotate_inv(v),
+        }
     }
 }
