@@ -1,9 +1,11 @@
 //! A fixed workload for instruction counting, which, unlike timing, is repeatable on a busy
 //! machine: `valgrind --tool=callgrind target/release/examples/hot_loop fk 20000` (or
-//! `jacobian`). Runs the UR5 kernel on `count` pseudo-random configurations and prints a checksum.
+//! `jacobian`, `ik_all`). Runs the UR5 kernel on `count` pseudo-random configurations (`ik_all`:
+//! their poses, computed before the loop) and prints a checksum.
 
+use robokin::ik::analytic::{Analytic, Options, Solutions};
 use robokin::kinematics::{fk, jacobian_into};
-use robokin::Frame;
+use robokin::{Frame, Transform};
 
 #[path = "../benches/common/ur5.rs"]
 mod common;
@@ -20,6 +22,17 @@ fn main() {
         .collect();
     let mut j = [0.0; 36];
     let mut checksum = 0.0;
+    if what == "ik_all" {
+        let solver = Analytic::new(&chain).expect("the UR5 has a closed form");
+        let poses: Vec<Transform> = q.chunks(6).map(|qk| fk(&chain, qk)).collect();
+        let mut sols = Solutions::default();
+        for t in &poses {
+            solver.solve(t, Options::default(), &mut sols);
+            checksum += sols.as_slice().iter().map(|s| s.q[0]).sum::<f64>();
+        }
+        println!("{what} x {count}: checksum {checksum}");
+        return;
+    }
     for k in 0..count {
         let qk = &q[6 * k..6 * k + 6];
         checksum += match what.as_str() {

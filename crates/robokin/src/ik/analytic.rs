@@ -319,6 +319,9 @@ struct Partial {
     q: [f64; MAX_JOINTS],
     exact: bool,
     free: [Option<Free>; 2],
+    /// Built only from well-conditioned subproblems (a family that tracks it starts with
+    /// `true`): the pose is reproduced to rounding, [`Analytic::refine`] is skipped.
+    conditioned: bool,
 }
 
 impl Partial {
@@ -327,12 +330,14 @@ impl Partial {
             q: [0.0; MAX_JOINTS],
             exact: true,
             free: [None; 2],
+            conditioned: false,
         }
     }
 
-    /// Takes in an SP1's flag.
+    /// Takes in an SP1's flags.
     fn take(&mut self, a: Angle) {
         self.exact &= a.exact;
+        self.conditioned &= a.conditioned;
     }
 
     fn with_free(mut self, f: Free) -> Partial {
@@ -564,6 +569,7 @@ impl Analytic {
     /// A subproblem's angle `j`, or the representative when it is free.
     fn pick(&self, a: &Angles, j: usize, joint: usize, opts: Options, part: &mut Partial) -> f64 {
         part.exact &= a.exact;
+        part.conditioned &= a.conditioned;
         if a.free {
             *part = part.with_free(Free::Joint(joint as u8));
             self.rep(joint, opts)
@@ -668,6 +674,7 @@ impl Analytic {
                 count: 1,
                 exact: sa.exact,
                 free: sa.free,
+                conditioned: sa.conditioned,
             };
             let qa = self.pick(&one, 0, a, opts, &mut s);
             s.q[a] = qa;
@@ -909,7 +916,11 @@ impl Analytic {
         // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that component.
         let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
         for j in 0..s1.count {
-            let mut part = Partial::new();
+            // Every subproblem below passes through `pick` or `take`: conditioning is tracked.
+            let mut part = Partial {
+                conditioned: true,
+                ..Partial::new()
+            };
             let q1 = self.pick(&s1, j, 0, opts, &mut part);
             part.q[0] = q1;
             let r1 = rot(h[0], q1);
@@ -1115,7 +1126,7 @@ impl Acc<'_, '_> {
             let (task, off) = s.residual(self.target, &part.q[..s.n]);
             part.exact = task <= RESIDUAL_TOL;
             self.best_off = self.best_off.min(off);
-        } else {
+        } else if !part.conditioned {
             part.exact = s.refine(self.target, &mut part.q);
         }
         let mut q = part.q;

@@ -27,6 +27,15 @@ pub const EXACT_TOL: f64 = 1e-10;
 /// its vector (SP1: the part of `p1` off the axis; SP4: the amplitude of `hᵀ R(k, θ) p`).
 pub const FREE_TOL: f64 = 1e-10;
 
+/// A subproblem is well conditioned when its vectors are at least this fraction of their
+/// length off the axis and (SP3, SP4) the two roots at least this far apart in sine: its
+/// angles then keep nearly every digit, so a solution built only from such subproblems needs
+/// no check against the pose.
+pub const CONDITION_MIN: f64 = 1e-3;
+
+/// A well-conditioned SP1's residual is at most this fraction of its lengths (rounding only).
+const CONDITIONED_TOL: f64 = 1e-12;
+
 /// `atan2(y, x)` within 2 ε of the library function, without its special-case paths: the
 /// ratio of the smaller to the larger magnitude reduced about 0.5, 1 or 1.5 and the odd
 /// polynomial of fdlibm's `atan` (its coefficients and its split values of atan(0.5), atan(1),
@@ -160,6 +169,8 @@ pub struct Angle {
     pub theta: f64,
     pub exact: bool,
     pub free: bool,
+    /// Exact to rounding and far from degenerate (see [`CONDITION_MIN`]).
+    pub conditioned: bool,
 }
 
 /// Up to two angles (SP3, SP4), `count` of them valid.
@@ -169,6 +180,8 @@ pub struct Angles {
     pub count: usize,
     pub exact: bool,
     pub free: bool,
+    /// Two distinct exact roots, far from degenerate (see [`CONDITION_MIN`]).
+    pub conditioned: bool,
 }
 
 /// Up to two angle pairs (SP2).
@@ -190,13 +203,13 @@ pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
     let theta = atan2(dot(k, cross(a, b)), dot(a, b));
     let size = norm(p1).max(norm(p2));
     let (na, nb) = (norm(a), norm(b));
-    let exact =
-        (na - nb).abs() <= EXACT_TOL * size && (dot(k, p1) - dot(k, p2)).abs() <= EXACT_TOL * size;
+    let residual = (na - nb).abs().max((dot(k, p1) - dot(k, p2)).abs());
     let free = na <= FREE_TOL * size;
     Angle {
         theta: if free { 0.0 } else { theta },
-        exact,
+        exact: residual <= EXACT_TOL * size,
         free,
+        conditioned: residual <= CONDITIONED_TOL * size && na.min(nb) >= CONDITION_MIN * size,
     }
 }
 
@@ -218,6 +231,7 @@ pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
             count: 1,
             exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
             free: true,
+            conditioned: false,
         };
     }
     let phi = atan2(b, a);
@@ -234,6 +248,7 @@ pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
             count: 1,
             exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
             free: false,
+            conditioned: false,
         };
     }
     let delta = x.acos();
@@ -242,6 +257,8 @@ pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
         count: 2,
         exact: true,
         free: false,
+        // sin δ = √(1 − x²): the roots' sensitivity to rounding in x is 1 / sin δ.
+        conditioned: 1.0 - x * x >= CONDITION_MIN * CONDITION_MIN && r >= CONDITION_MIN * size,
     }
 }
 
