@@ -928,15 +928,17 @@ impl Analytic {
             let r1g = mat_t_mul(&r1, &g.r);
             // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
             let s5 = sp4(h[1], h[4], h[5], dot(h[1], mat_vec(&r1g, h[5])));
+            let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
+            let r1h2_g = mat_t_vec(&g.r, r1h2);
             for j5 in 0..s5.count {
                 let mut s = part;
                 let q5 = self.pick(&s5, j5, 4, opts, &mut s);
+                // R5ᵀ, applied twice below.
+                let r5t = rot(h[4], -q5);
                 // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
-                let r5h2 = rotate(h[4], -q5, h[1]);
-                let s6 = sp1(h[5], r5h2, mat_t_vec(&g.r, r1h2));
+                let s6 = sp1(h[5], mat_vec(&r5t, h[1]), r1h2_g);
                 s.take(s6);
                 s.q[4] = q5;
-                let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
                 if s6.free {
                     // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
                     // representative fixes q4 inside the motion's reachable range (an arbitrary
@@ -961,7 +963,7 @@ impl Analytic {
                 let q6 = -s6.theta;
                 // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
                 let v = self.normal[1];
-                let w = mat_vec(&r1g, rotate(h[5], -q6, rotate(h[4], -q5, v)));
+                let w = mat_vec(&r1g, rotate(h[5], -q6, mat_vec(&r5t, v)));
                 let st = sp1(h[1], v, w);
                 s.take(st);
                 let theta = st.theta;
@@ -1148,9 +1150,10 @@ impl Acc<'_, '_> {
         }
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {
-                let d = a[i] - q[i];
+                let d = (a[i] - q[i]).abs();
                 let tol = s.duplicate_tol[i];
-                d.abs() <= tol || (s.revolute[i] && minus_turns(d).abs() <= tol)
+                // Whole turns apart only beyond a half turn: most pairs skip the rounding.
+                d <= tol || (s.revolute[i] && d > PI && minus_turns(d).abs() <= tol)
             })
         };
         let out = &mut *self.out;

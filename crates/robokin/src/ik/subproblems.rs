@@ -198,12 +198,15 @@ pub struct AnglePairs {
 /// and `p2` on the plane normal to `k`) when the two differ in length or height along `k`.
 #[inline]
 pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
-    let a = off_axis(k, p1);
-    let b = off_axis(k, p2);
+    let (k1, k2) = (dot(k, p1), dot(k, p2));
+    let a = sub(p1, scale(k, k1));
+    let b = sub(p2, scale(k, k2));
     let theta = atan2(dot(k, cross(a, b)), dot(a, b));
-    let size = norm(p1).max(norm(p2));
-    let (na, nb) = (norm(a), norm(b));
-    let residual = (na - nb).abs().max((dot(k, p1) - dot(k, p2)).abs());
+    let (aa, bb) = (dot(a, a), dot(b, b));
+    // ‖p‖² = ‖a‖² + (k·p)²: one square root for the larger length.
+    let size = (aa + k1 * k1).max(bb + k2 * k2).sqrt();
+    let (na, nb) = (aa.sqrt(), bb.sqrt());
+    let residual = (na - nb).abs().max((k1 - k2).abs());
     let free = na <= FREE_TOL * size;
     Angle {
         theta: if free { 0.0 } else { theta },
