@@ -31,7 +31,7 @@
 
 use super::subproblems::{
     atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4,
-    Angle, Angles, Mat3,
+    Angle, Angles, Mat3, Sp3, Sp4,
 };
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::svd;
@@ -218,6 +218,10 @@ pub struct Analytic {
     /// Cartesian: an orthonormal basis of the joint directions.
     basis: [Vec3; 3],
     length: f64,
+    /// Three parallel axes: the SP4 of q5 and the SP3 of q3, whose vectors are the arm's
+    /// constants (set up once, solved per pose).
+    sp4_q5: Sp4,
+    sp3_q3: Sp3,
 }
 
 fn parallel(a: Vec3, b: Vec3) -> bool {
@@ -387,6 +391,8 @@ impl Analytic {
             prismatic: None,
             basis: [[0.0; 3]; 3],
             length: 0.0,
+            sp4_q5: Sp4::default(),
+            sp3_q3: Sp3::default(),
         };
         let mut t = *chain.base();
         for i in 0..n {
@@ -417,6 +423,11 @@ impl Analytic {
             }
         }
         s.family = s.classify().map_err(none)?;
+        if s.family == Family::ThreeParallel {
+            let (h, p) = (s.h, s.p);
+            s.sp4_q5 = Sp4::new(h[1], h[4], h[5]);
+            s.sp3_q3 = s.elbow(1, 2, p[3]);
+        }
         Ok(s)
     }
 
@@ -651,19 +662,27 @@ impl Analytic {
         acc.push(part);
     }
 
-    /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b`, SP1 for `q_a`.
+    /// The SP3 of [`Analytic::two_parallel`] for `(a, b, x)`: `‖R(h_b, q_b)(x − p_b) − (p_a −
+    /// p_b)‖` is the distance from axis `a` to be closed.
+    fn elbow(&self, a: usize, b: usize, x: Vec3) -> Sp3 {
+        let (pa, pb) = (self.p[a], self.p[b]);
+        Sp3::new(self.h[b], sub(x, pb), sub(pa, pb))
+    }
+
+    /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b` (`elbow`, set up by
+    /// [`Analytic::elbow`] for the same `a`, `b`, `x`), SP1 for `q_a`.
     fn two_parallel(
         &self,
-        a: usize,
-        b: usize,
+        (a, b): (usize, usize),
         x: Vec3,
         z: Vec3,
+        elbow: &Sp3,
         opts: Options,
         part: Partial,
     ) -> ([Partial; 2], usize) {
         let mut out = [part; 2];
         let (pa, pb, ha, hb) = (self.p[a], self.p[b], self.h[a], self.h[b]);
-        let sb = sp3(hb, sub(x, pb), sub(pa, pb), norm(sub(z, pa)));
+        let sb = elbow.solve(norm(sub(z, pa)));
         for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
@@ -707,7 +726,8 @@ impl Analytic {
             (o, y, 0.0)
         };
         z = sub(z, scale(h, dot(h, sub(z, x))));
-        let (mut two, k) = self.two_parallel(r0, r1, x, z, opts, part);
+        let elbow = self.elbow(r0, r1, x);
+        let (mut two, k) = self.two_parallel((r0, r1), x, z, &elbow, opts, part);
         for s in two.iter_mut().take(k) {
             if self.nrev == 3 {
                 let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];
@@ -861,7 +881,7 @@ impl Analytic {
             let qj = self.pick(angles, j, joint, opts, &mut part);
             part.q[joint] = qj;
             let (x, z) = place(qj);
-            let (two, k) = self.two_parallel(a, b, x, z, opts, part);
+            let (two, k) = self.two_parallel((a, b), x, z, &self.elbow(a, b, x), opts, part);
             for s in &two[..k] {
                 out[count] = *s;
                 count += 1;
@@ -927,7 +947,7 @@ impl Analytic {
             let r1h2 = mat_vec(&r1, h[1]);
             let r1g = mat_t_mul(&r1, &g.r);
             // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
-            let s5 = sp4(h[1], h[4], h[5], dot(h[1], mat_vec(&r1g, h[5])));
+            let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&r1g, h[5])));
             let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
             let r1h2_g = mat_t_vec(&g.r, r1h2);
             for j5 in 0..s5.count {
@@ -947,7 +967,8 @@ impl Analytic {
                     s = s.with_free(Free::Coupled(0b10_1110));
                     s.q[3] = self.coupled_q4(c, z1);
                     let x = add(rotate(h[3], s.q[3], sub(c, p[3])), p[3]);
-                    let (mut two, k) = self.two_parallel(1, 2, x, z1, opts, s);
+                    let elbow = self.elbow(1, 2, x);
+                    let (mut two, k) = self.two_parallel((1, 2), x, z1, &elbow, opts, s);
                     for t in two.iter_mut().take(k) {
                         let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
                         // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
@@ -970,7 +991,7 @@ impl Analytic {
                 // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
                 let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
                 s.q[5] = q6;
-                let (mut two, k) = self.two_parallel(1, 2, p[3], z, opts, s);
+                let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, s);
                 for t in two.iter_mut().take(k) {
                     t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
                     acc.push(*t);

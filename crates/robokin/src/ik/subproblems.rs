@@ -220,56 +220,102 @@ pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
 /// so `θ = atan2(B, A) ± acos((d − C) / √(A² + B²))`; beyond ±1 the nearest single angle.
 #[inline]
 pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
-    let kp = cross(k, p);
-    let c = dot(h, k) * dot(k, p);
-    let a = dot(h, off_axis(k, p));
-    let b = dot(h, kp);
-    // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
-    let r = (a * a + b * b).sqrt();
-    let size = norm(h) * norm(p);
-    let rhs = d - c;
-    if r <= FREE_TOL * size {
-        return Angles {
-            theta: [0.0; 2],
-            count: 1,
-            exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
-            free: true,
-            conditioned: false,
-        };
+    Sp4::new(h, k, p).solve(d)
+}
+
+/// The terms of SP4 that do not depend on `d`: set up once where `h`, `k`, `p` are fixed
+/// (constants of the arm), then [`Sp4::solve`] per target.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sp4 {
+    c: f64,
+    r: f64,
+    phi: f64,
+    size: f64,
+}
+
+impl Sp4 {
+    #[inline]
+    pub fn new(h: Vec3, k: Vec3, p: Vec3) -> Sp4 {
+        let a = dot(h, off_axis(k, p));
+        let b = dot(h, cross(k, p));
+        Sp4 {
+            c: dot(h, k) * dot(k, p),
+            // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much
+            // cheaper.
+            r: (a * a + b * b).sqrt(),
+            phi: atan2(b, a),
+            size: norm(h) * norm(p),
+        }
     }
-    let phi = atan2(b, a);
-    let x = rhs / r;
-    if x.abs() >= 1.0 {
-        // One (double or nearest) root: cos(θ − φ) = ±1.
-        let theta = if x > 0.0 {
-            phi
-        } else {
-            phi + std::f64::consts::PI
-        };
-        return Angles {
-            theta: [theta, theta],
-            count: 1,
-            exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
+
+    #[inline]
+    pub fn solve(&self, d: f64) -> Angles {
+        let Sp4 { c, r, phi, size } = *self;
+        let rhs = d - c;
+        if r <= FREE_TOL * size {
+            return Angles {
+                theta: [0.0; 2],
+                count: 1,
+                exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
+                free: true,
+                conditioned: false,
+            };
+        }
+        let x = rhs / r;
+        if x.abs() >= 1.0 {
+            // One (double or nearest) root: cos(θ − φ) = ±1.
+            let theta = if x > 0.0 {
+                phi
+            } else {
+                phi + std::f64::consts::PI
+            };
+            return Angles {
+                theta: [theta, theta],
+                count: 1,
+                exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
+                free: false,
+                conditioned: false,
+            };
+        }
+        let delta = x.acos();
+        Angles {
+            theta: [phi + delta, phi - delta],
+            count: 2,
+            exact: true,
             free: false,
-            conditioned: false,
-        };
-    }
-    let delta = x.acos();
-    Angles {
-        theta: [phi + delta, phi - delta],
-        count: 2,
-        exact: true,
-        free: false,
-        // sin δ = √(1 − x²): the roots' sensitivity to rounding in x is 1 / sin δ.
-        conditioned: 1.0 - x * x >= CONDITION_MIN * CONDITION_MIN && r >= CONDITION_MIN * size,
+            // sin δ = √(1 − x²): the roots' sensitivity to rounding in x is 1 / sin δ.
+            conditioned: 1.0 - x * x >= CONDITION_MIN * CONDITION_MIN && r >= CONDITION_MIN * size,
+        }
     }
 }
 
 /// SP3: `θ` with `‖R(k, θ) p1 − p2‖ = d`, as SP4: `p2ᵀ R p1 = (‖p1‖² + ‖p2‖² − d²) / 2`.
 #[inline]
 pub fn sp3(k: Vec3, p1: Vec3, p2: Vec3, d: f64) -> Angles {
-    let (n1, n2) = (dot(p1, p1), dot(p2, p2));
-    sp4(p2, k, p1, 0.5 * (n1 + n2 - d * d))
+    Sp3::new(k, p1, p2).solve(d)
+}
+
+/// SP3 set up for fixed `k`, `p1`, `p2` (as [`Sp4`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sp3 {
+    sp4: Sp4,
+    /// `(‖p1‖² + ‖p2‖²) / 2`.
+    half: f64,
+}
+
+impl Sp3 {
+    #[inline]
+    pub fn new(k: Vec3, p1: Vec3, p2: Vec3) -> Sp3 {
+        Sp3 {
+            sp4: Sp4::new(p2, k, p1),
+            half: 0.5 * (dot(p1, p1) + dot(p2, p2)),
+        }
+    }
+
+    #[inline]
+    pub fn solve(&self, d: f64) -> Angles {
+        self.sp4.solve(self.half - 0.5 * d * d)
+    }
 }
 
 /// SP2: `θ1, θ2` with `R(k1, θ1) p1 = R(k2, θ2) p2` (`k1`, `k2` not parallel). Both sides
