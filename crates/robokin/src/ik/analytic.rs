@@ -30,13 +30,13 @@
 //! an axis point or the tool from the base origin (1 if all are 0).
 
 use super::subproblems::{
-    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4,
-    Angle, Angles, Mat3, Sp3, Sp4,
+    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, rotate_sin_cos, sp1,
+    sp2, sp3, sp4, Angle, Angles, Mat3, Sp3, Sp4,
 };
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::svd;
 use crate::model::{Chain, JointKind, ModelError};
-use crate::spatial::{add, cross, dot, norm, scale, sub, Transform, Vec3};
+use crate::spatial::{add, cross, dot, norm, scale, sin_cos, sub, Transform, Vec3};
 use std::f64::consts::{PI, TAU};
 
 /// The most joints an analytic family has.
@@ -315,6 +315,16 @@ fn rotation_vector(e: &Mat3) -> Vec3 {
     let col: Vec3 =
         std::array::from_fn(|i| 0.5 * (e[i][j] + e[j][i]) - if i == j { c } else { 0.0 });
     scale(col, angle / norm(col))
+}
+
+/// The sine and cosine of the angle `j` that [`Analytic::pick`] took from `a`: the subproblem's
+/// `sc`, or that of the representative `q` of a free angle.
+fn sin_cos_of(a: &Angles, sc: &[(f64, f64); 2], j: usize, q: f64) -> (f64, f64) {
+    if a.free {
+        sin_cos(q)
+    } else {
+        sc[j]
+    }
 }
 
 /// The joint values being built, with their flags.
@@ -682,11 +692,14 @@ impl Analytic {
     ) -> ([Partial; 2], usize) {
         let mut out = [part; 2];
         let (pa, pb, ha, hb) = (self.p[a], self.p[b], self.h[a], self.h[b]);
-        let sb = elbow.solve(norm(sub(z, pa)));
+        let (sb, sc) = elbow.solve_sin_cos(norm(sub(z, pa)));
         for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
-            let w = add(rotate(hb, qb, sub(x, pb)), pb);
+            let w = add(
+                rotate_sin_cos(hb, sin_cos_of(&sb, &sc, j, qb), sub(x, pb)),
+                pb,
+            );
             let sa = sp1(ha, sub(w, pa), sub(z, pa));
             let one = Angles {
                 theta: [sa.theta; 2],
@@ -953,7 +966,7 @@ impl Analytic {
             for j5 in 0..s5.count {
                 let mut s = part;
                 let q5 = self.pick(&s5, j5, 4, opts, &mut s);
-                // R5ᵀ, applied twice below.
+                // R5ᵀ = R(h5, −q5), applied twice below.
                 let r5t = rot(h[4], -q5);
                 // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
                 let s6 = sp1(h[5], mat_vec(&r5t, h[1]), r1h2_g);

@@ -120,6 +120,12 @@ pub fn rot(k: Vec3, theta: f64) -> Mat3 {
 #[inline]
 pub fn rotate(k: Vec3, theta: f64, v: Vec3) -> Vec3 {
     let (s, c) = sin_cos(theta);
+    rotate_sin_cos(k, (s, c), v)
+}
+
+/// [`rotate`] by the angle of sine and cosine `(s, c)`.
+#[inline]
+pub fn rotate_sin_cos(k: Vec3, (s, c): (f64, f64), v: Vec3) -> Vec3 {
     let kv = dot(k, v) * (1.0 - c);
     let kxv = cross(k, v);
     std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv)
@@ -230,6 +236,8 @@ pub struct Sp4 {
     c: f64,
     r: f64,
     phi: f64,
+    /// sin φ, cos φ.
+    sc_phi: (f64, f64),
     size: f64,
 }
 
@@ -238,54 +246,77 @@ impl Sp4 {
     pub fn new(h: Vec3, k: Vec3, p: Vec3) -> Sp4 {
         let a = dot(h, off_axis(k, p));
         let b = dot(h, cross(k, p));
+        // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
+        let r = (a * a + b * b).sqrt();
         Sp4 {
             c: dot(h, k) * dot(k, p),
-            // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much
-            // cheaper.
-            r: (a * a + b * b).sqrt(),
+            r,
             phi: atan2(b, a),
+            sc_phi: if r > 0.0 { (b / r, a / r) } else { (0.0, 1.0) },
             size: norm(h) * norm(p),
         }
     }
 
     #[inline]
     pub fn solve(&self, d: f64) -> Angles {
-        let Sp4 { c, r, phi, size } = *self;
+        self.solve_sin_cos(d).0
+    }
+
+    /// [`Sp4::solve`] with the sine and cosine of each angle, from the terms at hand (cheaper
+    /// than `sin_cos` of the angle).
+    #[inline]
+    pub fn solve_sin_cos(&self, d: f64) -> (Angles, [(f64, f64); 2]) {
+        let Sp4 {
+            c,
+            r,
+            phi,
+            sc_phi: (sp, cp),
+            size,
+        } = *self;
         let rhs = d - c;
         if r <= FREE_TOL * size {
-            return Angles {
+            let angles = Angles {
                 theta: [0.0; 2],
                 count: 1,
                 exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
                 free: true,
                 conditioned: false,
             };
+            return (angles, [(0.0, 1.0); 2]);
         }
         let x = rhs / r;
         if x.abs() >= 1.0 {
             // One (double or nearest) root: cos(θ − φ) = ±1.
-            let theta = if x > 0.0 {
-                phi
+            let (theta, sc) = if x > 0.0 {
+                (phi, (sp, cp))
             } else {
-                phi + std::f64::consts::PI
+                (phi + std::f64::consts::PI, (-sp, -cp))
             };
-            return Angles {
+            let angles = Angles {
                 theta: [theta, theta],
                 count: 1,
                 exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
                 free: false,
                 conditioned: false,
             };
+            return (angles, [sc; 2]);
         }
         let delta = x.acos();
-        Angles {
+        // sin δ = √(1 − x²), with (1 − x)(1 + x) keeping its digits near ±1.
+        let sd = ((1.0 - x) * (1.0 + x)).sqrt();
+        let angles = Angles {
             theta: [phi + delta, phi - delta],
             count: 2,
             exact: true,
             free: false,
-            // sin δ = √(1 − x²): the roots' sensitivity to rounding in x is 1 / sin δ.
-            conditioned: 1.0 - x * x >= CONDITION_MIN * CONDITION_MIN && r >= CONDITION_MIN * size,
-        }
+            // The roots' sensitivity to rounding in x is 1 / sin δ.
+            conditioned: sd >= CONDITION_MIN && r >= CONDITION_MIN * size,
+        };
+        let sc = [
+            (sp * x + cp * sd, cp * x - sp * sd),
+            (sp * x - cp * sd, cp * x + sp * sd),
+        ];
+        (angles, sc)
     }
 }
 
@@ -314,7 +345,13 @@ impl Sp3 {
 
     #[inline]
     pub fn solve(&self, d: f64) -> Angles {
-        self.sp4.solve(self.half - 0.5 * d * d)
+        self.solve_sin_cos(d).0
+    }
+
+    /// [`Sp4::solve_sin_cos`].
+    #[inline]
+    pub fn solve_sin_cos(&self, d: f64) -> (Angles, [(f64, f64); 2]) {
+        self.sp4.solve_sin_cos(self.half - 0.5 * d * d)
     }
 }
 
