@@ -30,13 +30,13 @@
 //! an axis point or the tool from the base origin (1 if all are 0).
 
 use super::subproblems::{
-    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, sp1, sp2, sp3, sp4,
-    Angle, Angles, Mat3,
+    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, rotate_sin_cos, sp1,
+    sp2, sp3, sp4, Angle, Angles, Mat3, Sp3, Sp4,
 };
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::svd;
 use crate::model::{Chain, JointKind, ModelError};
-use crate::spatial::{add, cross, dot, norm, scale, sub, Transform, Vec3};
+use crate::spatial::{add, cross, dot, norm, scale, sin_cos, sub, Transform, Vec3};
 use std::f64::consts::{PI, TAU};
 
 /// The most joints an analytic family has.
@@ -218,6 +218,10 @@ pub struct Analytic {
     /// Cartesian: an orthonormal basis of the joint directions.
     basis: [Vec3; 3],
     length: f64,
+    /// Three parallel axes: the SP4 of q5 and the SP3 of q3, whose vectors are the arm's
+    /// constants (set up once, solved per pose).
+    sp4_q5: Sp4,
+    sp3_q3: Sp3,
 }
 
 fn parallel(a: Vec3, b: Vec3) -> bool {
@@ -313,12 +317,25 @@ fn rotation_vector(e: &Mat3) -> Vec3 {
     scale(col, angle / norm(col))
 }
 
+/// The sine and cosine of the angle `j` that [`Analytic::pick`] took from `a`: the subproblem's
+/// `sc`, or that of the representative `q` of a free angle.
+fn sin_cos_of(a: &Angles, sc: &[(f64, f64); 2], j: usize, q: f64) -> (f64, f64) {
+    if a.free {
+        sin_cos(q)
+    } else {
+        sc[j]
+    }
+}
+
 /// The joint values being built, with their flags.
 #[derive(Clone, Copy)]
 struct Partial {
     q: [f64; MAX_JOINTS],
     exact: bool,
     free: [Option<Free>; 2],
+    /// Built only from well-conditioned subproblems (a family that tracks it starts with
+    /// `true`): the pose is reproduced to rounding, [`Analytic::refine`] is skipped.
+    conditioned: bool,
 }
 
 impl Partial {
@@ -327,12 +344,14 @@ impl Partial {
             q: [0.0; MAX_JOINTS],
             exact: true,
             free: [None; 2],
+            conditioned: false,
         }
     }
 
-    /// Takes in an SP1's flag.
+    /// Takes in an SP1's flags.
     fn take(&mut self, a: Angle) {
         self.exact &= a.exact;
+        self.conditioned &= a.conditioned;
     }
 
     fn with_free(mut self, f: Free) -> Partial {
@@ -382,6 +401,8 @@ impl Analytic {
             prismatic: None,
             basis: [[0.0; 3]; 3],
             length: 0.0,
+            sp4_q5: Sp4::default(),
+            sp3_q3: Sp3::default(),
         };
         let mut t = *chain.base();
         for i in 0..n {
@@ -412,6 +433,11 @@ impl Analytic {
             }
         }
         s.family = s.classify().map_err(none)?;
+        if s.family == Family::ThreeParallel {
+            let (h, p) = (s.h, s.p);
+            s.sp4_q5 = Sp4::new(h[1], h[4], h[5]);
+            s.sp3_q3 = s.elbow(1, 2, p[3]);
+        }
         Ok(s)
     }
 
@@ -564,6 +590,7 @@ impl Analytic {
     /// A subproblem's angle `j`, or the representative when it is free.
     fn pick(&self, a: &Angles, j: usize, joint: usize, opts: Options, part: &mut Partial) -> f64 {
         part.exact &= a.exact;
+        part.conditioned &= a.conditioned;
         if a.free {
             *part = part.with_free(Free::Joint(joint as u8));
             self.rep(joint, opts)
@@ -645,29 +672,41 @@ impl Analytic {
         acc.push(part);
     }
 
-    /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b`, SP1 for `q_a`.
+    /// The SP3 of [`Analytic::two_parallel`] for `(a, b, x)`: `‖R(h_b, q_b)(x − p_b) − (p_a −
+    /// p_b)‖` is the distance from axis `a` to be closed.
+    fn elbow(&self, a: usize, b: usize, x: Vec3) -> Sp3 {
+        let (pa, pb) = (self.p[a], self.p[b]);
+        Sp3::new(self.h[b], sub(x, pb), sub(pa, pb))
+    }
+
+    /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b` (`elbow`, set up by
+    /// [`Analytic::elbow`] for the same `a`, `b`, `x`), SP1 for `q_a`.
     fn two_parallel(
         &self,
-        a: usize,
-        b: usize,
+        (a, b): (usize, usize),
         x: Vec3,
         z: Vec3,
+        elbow: &Sp3,
         opts: Options,
         part: Partial,
     ) -> ([Partial; 2], usize) {
         let mut out = [part; 2];
         let (pa, pb, ha, hb) = (self.p[a], self.p[b], self.h[a], self.h[b]);
-        let sb = sp3(hb, sub(x, pb), sub(pa, pb), norm(sub(z, pa)));
+        let (sb, sc) = elbow.solve_sin_cos(norm(sub(z, pa)));
         for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
-            let w = add(rotate(hb, qb, sub(x, pb)), pb);
+            let w = add(
+                rotate_sin_cos(hb, sin_cos_of(&sb, &sc, j, qb), sub(x, pb)),
+                pb,
+            );
             let sa = sp1(ha, sub(w, pa), sub(z, pa));
             let one = Angles {
                 theta: [sa.theta; 2],
                 count: 1,
                 exact: sa.exact,
                 free: sa.free,
+                conditioned: sa.conditioned,
             };
             let qa = self.pick(&one, 0, a, opts, &mut s);
             s.q[a] = qa;
@@ -700,7 +739,8 @@ impl Analytic {
             (o, y, 0.0)
         };
         z = sub(z, scale(h, dot(h, sub(z, x))));
-        let (mut two, k) = self.two_parallel(r0, r1, x, z, opts, part);
+        let elbow = self.elbow(r0, r1, x);
+        let (mut two, k) = self.two_parallel((r0, r1), x, z, &elbow, opts, part);
         for s in two.iter_mut().take(k) {
             if self.nrev == 3 {
                 let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];
@@ -854,7 +894,7 @@ impl Analytic {
             let qj = self.pick(angles, j, joint, opts, &mut part);
             part.q[joint] = qj;
             let (x, z) = place(qj);
-            let (two, k) = self.two_parallel(a, b, x, z, opts, part);
+            let (two, k) = self.two_parallel((a, b), x, z, &self.elbow(a, b, x), opts, part);
             for s in &two[..k] {
                 out[count] = *s;
                 count += 1;
@@ -909,23 +949,29 @@ impl Analytic {
         // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that component.
         let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
         for j in 0..s1.count {
-            let mut part = Partial::new();
+            // Every subproblem below passes through `pick` or `take`: conditioning is tracked.
+            let mut part = Partial {
+                conditioned: true,
+                ..Partial::new()
+            };
             let q1 = self.pick(&s1, j, 0, opts, &mut part);
             part.q[0] = q1;
             let r1 = rot(h[0], q1);
             let r1h2 = mat_vec(&r1, h[1]);
             let r1g = mat_t_mul(&r1, &g.r);
             // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
-            let s5 = sp4(h[1], h[4], h[5], dot(h[1], mat_vec(&r1g, h[5])));
+            let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&r1g, h[5])));
+            let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
+            let r1h2_g = mat_t_vec(&g.r, r1h2);
             for j5 in 0..s5.count {
                 let mut s = part;
                 let q5 = self.pick(&s5, j5, 4, opts, &mut s);
+                // R5ᵀ = R(h5, −q5), applied twice below.
+                let r5t = rot(h[4], -q5);
                 // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
-                let r5h2 = rotate(h[4], -q5, h[1]);
-                let s6 = sp1(h[5], r5h2, mat_t_vec(&g.r, r1h2));
+                let s6 = sp1(h[5], mat_vec(&r5t, h[1]), r1h2_g);
                 s.take(s6);
                 s.q[4] = q5;
-                let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
                 if s6.free {
                     // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
                     // representative fixes q4 inside the motion's reachable range (an arbitrary
@@ -934,7 +980,8 @@ impl Analytic {
                     s = s.with_free(Free::Coupled(0b10_1110));
                     s.q[3] = self.coupled_q4(c, z1);
                     let x = add(rotate(h[3], s.q[3], sub(c, p[3])), p[3]);
-                    let (mut two, k) = self.two_parallel(1, 2, x, z1, opts, s);
+                    let elbow = self.elbow(1, 2, x);
+                    let (mut two, k) = self.two_parallel((1, 2), x, z1, &elbow, opts, s);
                     for t in two.iter_mut().take(k) {
                         let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
                         // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
@@ -950,14 +997,14 @@ impl Analytic {
                 let q6 = -s6.theta;
                 // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
                 let v = self.normal[1];
-                let w = mat_vec(&r1g, rotate(h[5], -q6, rotate(h[4], -q5, v)));
+                let w = mat_vec(&r1g, rotate(h[5], -q6, mat_vec(&r5t, v)));
                 let st = sp1(h[1], v, w);
                 s.take(st);
                 let theta = st.theta;
                 // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
                 let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
                 s.q[5] = q6;
-                let (mut two, k) = self.two_parallel(1, 2, p[3], z, opts, s);
+                let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, s);
                 for t in two.iter_mut().take(k) {
                     t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
                     acc.push(*t);
@@ -1115,7 +1162,7 @@ impl Acc<'_, '_> {
             let (task, off) = s.residual(self.target, &part.q[..s.n]);
             part.exact = task <= RESIDUAL_TOL;
             self.best_off = self.best_off.min(off);
-        } else {
+        } else if !part.conditioned {
             part.exact = s.refine(self.target, &mut part.q);
         }
         let mut q = part.q;
@@ -1137,9 +1184,10 @@ impl Acc<'_, '_> {
         }
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {
-                let d = a[i] - q[i];
+                let d = (a[i] - q[i]).abs();
                 let tol = s.duplicate_tol[i];
-                d.abs() <= tol || (s.revolute[i] && minus_turns(d).abs() <= tol)
+                // Whole turns apart only beyond a half turn: most pairs skip the rounding.
+                d <= tol || (s.revolute[i] && d > PI && minus_turns(d).abs() <= tol)
             })
         };
         let out = &mut *self.out;

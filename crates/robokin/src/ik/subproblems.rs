@@ -27,6 +27,15 @@ pub const EXACT_TOL: f64 = 1e-10;
 /// its vector (SP1: the part of `p1` off the axis; SP4: the amplitude of `hᵀ R(k, θ) p`).
 pub const FREE_TOL: f64 = 1e-10;
 
+/// A subproblem is well conditioned when its vectors are at least this fraction of their
+/// length off the axis and (SP3, SP4) the two roots at least this far apart in sine: its
+/// angles then keep nearly every digit, so a solution built only from such subproblems needs
+/// no check against the pose.
+pub const CONDITION_MIN: f64 = 1e-3;
+
+/// A well-conditioned SP1's residual is at most this fraction of its lengths (rounding only).
+const CONDITIONED_TOL: f64 = 1e-12;
+
 /// `atan2(y, x)` within 2 ε of the library function, without its special-case paths: the
 /// ratio of the smaller to the larger magnitude reduced about 0.5, 1 or 1.5 and the odd
 /// polynomial of fdlibm's `atan` (its coefficients and its split values of atan(0.5), atan(1),
@@ -111,6 +120,12 @@ pub fn rot(k: Vec3, theta: f64) -> Mat3 {
 #[inline]
 pub fn rotate(k: Vec3, theta: f64, v: Vec3) -> Vec3 {
     let (s, c) = sin_cos(theta);
+    rotate_sin_cos(k, (s, c), v)
+}
+
+/// [`rotate`] by the angle of sine and cosine `(s, c)`.
+#[inline]
+pub fn rotate_sin_cos(k: Vec3, (s, c): (f64, f64), v: Vec3) -> Vec3 {
     let kv = dot(k, v) * (1.0 - c);
     let kxv = cross(k, v);
     std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv)
@@ -160,6 +175,8 @@ pub struct Angle {
     pub theta: f64,
     pub exact: bool,
     pub free: bool,
+    /// Exact to rounding and far from degenerate (see [`CONDITION_MIN`]).
+    pub conditioned: bool,
 }
 
 /// Up to two angles (SP3, SP4), `count` of them valid.
@@ -169,6 +186,8 @@ pub struct Angles {
     pub count: usize,
     pub exact: bool,
     pub free: bool,
+    /// Two distinct exact roots, far from degenerate (see [`CONDITION_MIN`]).
+    pub conditioned: bool,
 }
 
 /// Up to two angle pairs (SP2).
@@ -185,18 +204,21 @@ pub struct AnglePairs {
 /// and `p2` on the plane normal to `k`) when the two differ in length or height along `k`.
 #[inline]
 pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
-    let a = off_axis(k, p1);
-    let b = off_axis(k, p2);
+    let (k1, k2) = (dot(k, p1), dot(k, p2));
+    let a = sub(p1, scale(k, k1));
+    let b = sub(p2, scale(k, k2));
     let theta = atan2(dot(k, cross(a, b)), dot(a, b));
-    let size = norm(p1).max(norm(p2));
-    let (na, nb) = (norm(a), norm(b));
-    let exact =
-        (na - nb).abs() <= EXACT_TOL * size && (dot(k, p1) - dot(k, p2)).abs() <= EXACT_TOL * size;
+    let (aa, bb) = (dot(a, a), dot(b, b));
+    // ‖p‖² = ‖a‖² + (k·p)²: one square root for the larger length.
+    let size = (aa + k1 * k1).max(bb + k2 * k2).sqrt();
+    let (na, nb) = (aa.sqrt(), bb.sqrt());
+    let residual = (na - nb).abs().max((k1 - k2).abs());
     let free = na <= FREE_TOL * size;
     Angle {
         theta: if free { 0.0 } else { theta },
-        exact,
+        exact: residual <= EXACT_TOL * size,
         free,
+        conditioned: residual <= CONDITIONED_TOL * size && na.min(nb) >= CONDITION_MIN * size,
     }
 }
 
@@ -204,52 +226,133 @@ pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
 /// so `θ = atan2(B, A) ± acos((d − C) / √(A² + B²))`; beyond ±1 the nearest single angle.
 #[inline]
 pub fn sp4(h: Vec3, k: Vec3, p: Vec3, d: f64) -> Angles {
-    let kp = cross(k, p);
-    let c = dot(h, k) * dot(k, p);
-    let a = dot(h, off_axis(k, p));
-    let b = dot(h, kp);
-    // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
-    let r = (a * a + b * b).sqrt();
-    let size = norm(h) * norm(p);
-    let rhs = d - c;
-    if r <= FREE_TOL * size {
-        return Angles {
-            theta: [0.0; 2],
-            count: 1,
-            exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
-            free: true,
-        };
+    Sp4::new(h, k, p).solve(d)
+}
+
+/// The terms of SP4 that do not depend on `d`: set up once where `h`, `k`, `p` are fixed
+/// (constants of the arm), then [`Sp4::solve`] per target.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sp4 {
+    c: f64,
+    r: f64,
+    phi: f64,
+    /// sin φ, cos φ.
+    sc_phi: (f64, f64),
+    size: f64,
+}
+
+impl Sp4 {
+    #[inline]
+    pub fn new(h: Vec3, k: Vec3, p: Vec3) -> Sp4 {
+        let a = dot(h, off_axis(k, p));
+        let b = dot(h, cross(k, p));
+        // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
+        let r = (a * a + b * b).sqrt();
+        Sp4 {
+            c: dot(h, k) * dot(k, p),
+            r,
+            phi: atan2(b, a),
+            sc_phi: if r > 0.0 { (b / r, a / r) } else { (0.0, 1.0) },
+            size: norm(h) * norm(p),
+        }
     }
-    let phi = atan2(b, a);
-    let x = rhs / r;
-    if x.abs() >= 1.0 {
-        // One (double or nearest) root: cos(θ − φ) = ±1.
-        let theta = if x > 0.0 {
-            phi
-        } else {
-            phi + std::f64::consts::PI
-        };
-        return Angles {
-            theta: [theta, theta],
-            count: 1,
-            exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
+
+    #[inline]
+    pub fn solve(&self, d: f64) -> Angles {
+        self.solve_sin_cos(d).0
+    }
+
+    /// [`Sp4::solve`] with the sine and cosine of each angle, from the terms at hand (cheaper
+    /// than `sin_cos` of the angle).
+    #[inline]
+    pub fn solve_sin_cos(&self, d: f64) -> (Angles, [(f64, f64); 2]) {
+        let Sp4 {
+            c,
+            r,
+            phi,
+            sc_phi: (sp, cp),
+            size,
+        } = *self;
+        let rhs = d - c;
+        if r <= FREE_TOL * size {
+            let angles = Angles {
+                theta: [0.0; 2],
+                count: 1,
+                exact: rhs.abs() <= EXACT_TOL * size.max(d.abs()),
+                free: true,
+                conditioned: false,
+            };
+            return (angles, [(0.0, 1.0); 2]);
+        }
+        let x = rhs / r;
+        if x.abs() >= 1.0 {
+            // One (double or nearest) root: cos(θ − φ) = ±1.
+            let (theta, sc) = if x > 0.0 {
+                (phi, (sp, cp))
+            } else {
+                (phi + std::f64::consts::PI, (-sp, -cp))
+            };
+            let angles = Angles {
+                theta: [theta, theta],
+                count: 1,
+                exact: rhs.abs() - r <= EXACT_TOL * size.max(d.abs()),
+                free: false,
+                conditioned: false,
+            };
+            return (angles, [sc; 2]);
+        }
+        let delta = x.acos();
+        // sin δ = √(1 − x²), with (1 − x)(1 + x) keeping its digits near ±1.
+        let sd = ((1.0 - x) * (1.0 + x)).sqrt();
+        let angles = Angles {
+            theta: [phi + delta, phi - delta],
+            count: 2,
+            exact: true,
             free: false,
+            // The roots' sensitivity to rounding in x is 1 / sin δ.
+            conditioned: sd >= CONDITION_MIN && r >= CONDITION_MIN * size,
         };
-    }
-    let delta = x.acos();
-    Angles {
-        theta: [phi + delta, phi - delta],
-        count: 2,
-        exact: true,
-        free: false,
+        let sc = [
+            (sp * x + cp * sd, cp * x - sp * sd),
+            (sp * x - cp * sd, cp * x + sp * sd),
+        ];
+        (angles, sc)
     }
 }
 
 /// SP3: `θ` with `‖R(k, θ) p1 − p2‖ = d`, as SP4: `p2ᵀ R p1 = (‖p1‖² + ‖p2‖² − d²) / 2`.
 #[inline]
 pub fn sp3(k: Vec3, p1: Vec3, p2: Vec3, d: f64) -> Angles {
-    let (n1, n2) = (dot(p1, p1), dot(p2, p2));
-    sp4(p2, k, p1, 0.5 * (n1 + n2 - d * d))
+    Sp3::new(k, p1, p2).solve(d)
+}
+
+/// SP3 set up for fixed `k`, `p1`, `p2` (as [`Sp4`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sp3 {
+    sp4: Sp4,
+    /// `(‖p1‖² + ‖p2‖²) / 2`.
+    half: f64,
+}
+
+impl Sp3 {
+    #[inline]
+    pub fn new(k: Vec3, p1: Vec3, p2: Vec3) -> Sp3 {
+        Sp3 {
+            sp4: Sp4::new(p2, k, p1),
+            half: 0.5 * (dot(p1, p1) + dot(p2, p2)),
+        }
+    }
+
+    #[inline]
+    pub fn solve(&self, d: f64) -> Angles {
+        self.solve_sin_cos(d).0
+    }
+
+    /// [`Sp4::solve_sin_cos`].
+    #[inline]
+    pub fn solve_sin_cos(&self, d: f64) -> (Angles, [(f64, f64); 2]) {
+        self.sp4.solve_sin_cos(self.half - 0.5 * d * d)
+    }
 }
 
 /// SP2: `θ1, θ2` with `R(k1, θ1) p1 = R(k2, θ2) p2` (`k1`, `k2` not parallel). Both sides
