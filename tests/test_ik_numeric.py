@@ -271,7 +271,9 @@ def test_a_bad_pose_in_a_batch_is_named():
     ur5 = rk.models.load("ur5")
     T = ur5.fk(ur5.random_q((2, 3), rng=1))
     T[1, 2, 0, 0] = 3.0
-    with pytest.raises(rk.InputError, match=r"T\[1, 2\]: the target pose rotation part"):
+    with pytest.raises(
+        rk.InputError, match=r"T\[1, 2\] must be a rigid transform: its rotation part"
+    ):
         ur5.ik(T)
     with pytest.raises(rk.InputError, match="do not broadcast"):
         ur5.ik(T, np.zeros((4, 6)))

@@ -9,9 +9,6 @@
 use super::*;
 use robokin::ik::analytic::{Analytic, Free, Options, Solutions};
 
-/// How far from orthonormal a target pose's rotation may be.
-const POSE_TOL: f64 = 1e-6;
-
 fn free_code(f: Option<Free>) -> [f64; 3] {
     match f {
         None => [0.0, -1.0, -1.0],
@@ -35,49 +32,6 @@ fn write_record(s: &Solutions, n: usize, k: usize, o: &mut [f64]) {
             slot.fill(0.0);
         }
     }
-}
-
-/// Target poses, shape `(4, 4)` or `(..., 4, 4)`, finite and rigid, as configurations of 16
-/// values (row-major).
-fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
-    let py = obj.py();
-    let arr = as_f64_array(obj, "T")?;
-    let shape = arr.shape().to_vec();
-    if shape.len() < 2 || shape[shape.len() - 2..] != [4, 4] {
-        return Err(input_error(
-            py,
-            format!(
-                "T must have shape (4, 4) or (..., 4, 4) (homogeneous poses), got shape {}",
-                shape_str(&shape)
-            ),
-        ));
-    }
-    // Read as configurations of 4 values (the rows), which checks finiteness and names a bad
-    // entry's index; then one pose is 4 of them.
-    let mut c = configs(arr.as_any(), 4, "T", "rows of 4x4 poses")?;
-    c.leading.pop();
-    c.count /= 4;
-    for (k, m) in c.data.chunks(16).enumerate() {
-        let mut rows = [0.0; 16];
-        rows.copy_from_slice(m);
-        let bad = if rows[12..] != [0.0, 0.0, 0.0, 1.0] {
-            Some(format!("bottom row {:?}, not [0, 0, 0, 1]", &rows[12..]))
-        } else {
-            Transform::from_rows(&rows).check_rigid(POSE_TOL).err()
-        };
-        if let Some(why) = bad {
-            let at = if c.leading.is_empty() {
-                String::new()
-            } else {
-                format!(" (pose {k} of the flattened batch)")
-            };
-            return Err(input_error(
-                py,
-                format!("T must be a rigid transform{at}: {why}"),
-            ));
-        }
-    }
-    Ok(c)
 }
 
 impl PyChain {

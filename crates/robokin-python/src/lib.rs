@@ -180,6 +180,61 @@ fn configs<'py>(
     })
 }
 
+/// `[i, j]` of the flat index `k` of an array with leading shape `leading`.
+fn index_str(leading: &[usize], mut k: usize) -> String {
+    let mut idx = vec![0; leading.len()];
+    for (slot, &d) in idx.iter_mut().zip(leading).rev() {
+        (*slot, k) = (k % d, k / d);
+    }
+    let idx: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
+    format!("[{}]", idx.join(", "))
+}
+
+/// Target poses of shape `(4, 4)` or `(..., 4, 4)` as configurations of 16 values (row-major):
+/// finite, bottom row `[0, 0, 0, 1]`, the rotation orthonormal with det +1 to the core's
+/// `RIGID_TOL`. An error names the pose by its index in the batch.
+fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
+    let py = obj.py();
+    let arr = as_f64_array(obj, "T")?;
+    let shape = arr.shape();
+    if shape.len() < 2 || shape[shape.len() - 2..] != [4, 4] {
+        return Err(input_error(
+            py,
+            format!(
+                "T must have shape (4, 4) or (..., 4, 4) (homogeneous transforms), got shape {}",
+                shape_str(shape)
+            ),
+        ));
+    }
+    // Rows of 4: the finite check names a bad entry by its full index; a pose is 4 rows.
+    let mut c = configs(arr.as_any(), 4, "T", "homogeneous transforms")?;
+    c.leading.pop();
+    c.count /= 4;
+    for (k, m) in c.data.chunks_exact(16).enumerate() {
+        let err = if m[12..] != [0.0, 0.0, 0.0, 1.0] {
+            Some(format!(
+                "must have bottom row [0, 0, 0, 1], got {:?}",
+                &m[12..]
+            ))
+        } else {
+            let rows: &[f64; 16] = m.try_into().expect("chunks of 16");
+            Transform::from_rows(rows)
+                .check_rigid(robokin::spatial::RIGID_TOL)
+                .err()
+                .map(|e| format!("must be a rigid transform: its {e}"))
+        };
+        if let Some(err) = err {
+            let at = if c.leading.is_empty() {
+                String::new()
+            } else {
+                index_str(&c.leading, k)
+            };
+            return Err(input_error(py, format!("T{at} {err}")));
+        }
+    }
+    Ok(c)
+}
+
 /// A new float64 array of shape `leading + tail`, and its contents to fill (all of them).
 fn output<'py>(
     py: Python<'py>,

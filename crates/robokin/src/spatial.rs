@@ -137,6 +137,10 @@ impl Default for Transform {
     }
 }
 
+/// How far from orthonormal a user-given rotation (a base, a tool, a joint origin, a target
+/// pose) may be, entry by entry of `RᵀR − I`: round-off, not a typed-in approximation.
+pub const RIGID_TOL: f64 = 1e-9;
+
 impl Transform {
     pub const IDENTITY: Transform = Transform {
         r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],

@@ -43,7 +43,7 @@ use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::cholesky_solve;
 use crate::model::{Chain, JointKind};
 use crate::rng::SplitMix64;
-use crate::spatial::{rotation_log, Transform};
+use crate::spatial::{rotation_log, Transform, RIGID_TOL};
 use std::f64::consts::PI;
 
 /// Why a solve ended.
@@ -152,8 +152,6 @@ impl std::fmt::Display for IkError {
 
 impl std::error::Error for IkError {}
 
-/// How far from orthonormal a target rotation may be.
-const RIGID_TOL: f64 = 1e-9;
 /// Nielsen's initial damping relative to the largest diagonal entry of `Jᵀ W J`.
 const TAU: f64 = 1e-3;
 /// An attempt has stalled when `F` has not halved within this many iterations (see

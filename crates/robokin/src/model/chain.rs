@@ -1,6 +1,6 @@
 use super::inertial::{Body, LinkInertia, Mat3};
 use super::ModelError;
-use crate::spatial::{Transform, Vec3};
+use crate::spatial::{Transform, Vec3, RIGID_TOL};
 
 /// How a joint moves along its local z axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -138,9 +138,6 @@ pub struct Chain {
     /// The same in the moving frames, or which link lacks what the dynamics need.
     bodies: Result<Vec<Body>, ModelError>,
 }
-
-/// How far from orthonormal a user-given rotation may be.
-const RIGID_TOL: f64 = 1e-9;
 
 impl Chain {
     /// Validates and builds a chain. `tool` maps the last link frame (or the base, for a chain
