@@ -12,7 +12,8 @@ use robokin::dynamics::{rk4, Dynamics, SimulateError, Workspace};
 use robokin::model::{Drive, LinkInertia, Mat3};
 
 use super::{
-    batch, input_error, internal_error, no_panic, output, robokin_error, shape_str, Arr, PyChain,
+    batch, index_str, input_error, internal_error, no_panic, output, robokin_error, shape_str, Arr,
+    PyChain,
 };
 
 /// One link's inertial data as Python hands it over:
@@ -129,17 +130,10 @@ impl PyChain {
 /// The error for configuration `bad` of a batch of shape `leading` whose mass matrix is
 /// singular.
 fn singular_error(py: Python<'_>, leading: &[usize], bad: usize) -> PyErr {
-    let mut idx = Vec::with_capacity(leading.len());
-    let mut rest = bad;
-    for &d in leading.iter().rev() {
-        idx.push((rest % d).to_string());
-        rest /= d;
-    }
-    idx.reverse();
-    let at = if idx.is_empty() {
+    let at = if leading.is_empty() {
         String::new()
     } else {
-        format!(" at q[{}]", idx.join(", "))
+        format!(" at q{}", index_str(leading, bad))
     };
     robokin_error(
         py,

@@ -154,19 +154,11 @@ fn configs<'py>(
         _ => Cow::Owned(unsafe { arr.as_array() }.iter().copied().collect()),
     };
     if let Some(bad) = data.iter().position(|x| !x.is_finite()) {
-        let mut idx = Vec::with_capacity(shape.len());
-        let mut rest = bad;
-        for &d in shape.iter().rev() {
-            idx.push(rest % d);
-            rest /= d;
-        }
-        idx.reverse();
-        let idx: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
         return Err(input_error(
             py,
             format!(
-                "{name} must be finite, but {name}[{}] is {}",
-                idx.join(", "),
+                "{name} must be finite, but {name}{} is {}",
+                index_str(&shape, bad),
                 data[bad]
             ),
         ));
@@ -180,7 +172,7 @@ fn configs<'py>(
     })
 }
 
-/// `[i, j]` of the flat index `k` of an array with leading shape `leading`.
+/// `[i, j]` of the flat index `k` into an array of shape `leading` (row-major).
 fn index_str(leading: &[usize], mut k: usize) -> String {
     let mut idx = vec![0; leading.len()];
     for (slot, &d) in idx.iter_mut().zip(leading).rev() {
