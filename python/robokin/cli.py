@@ -22,6 +22,7 @@ import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -175,6 +176,34 @@ def _ik_all(robot: Robot, target: np.ndarray) -> dict:
     return {"text": text, "json": data, "code": 0 if sols.exact.any() else 1}
 
 
+class _Exact:
+    """The shorthand printing of ``robokin … --symbolic``, with the parameters named in
+    ``substitute`` (``-p l1=1/2``) bound exactly."""
+
+    def __init__(self, parameters: Sequence[Any], substitute: dict[str, float] | None):
+        from .symbolic.exact import exact
+
+        by_name = {p.name: p for p in parameters}
+        unknown = sorted(set(substitute or {}) - set(by_name))
+        if unknown:
+            have = ", ".join(by_name) or "none"
+            raise Error(
+                f"{', '.join(unknown)} is not a parameter of this model (its parameters: {have})"
+            )
+        self.values = {by_name[k]: exact(v) for k, v in (substitute or {}).items()}
+
+    def bind(self, e: object) -> object:
+        import sympy as sp
+
+        return sp.sympify(e).subs(self.values) if self.values else e
+
+    def show(self, e: object, as_latex: bool = False) -> str:
+        from . import symbolic
+
+        e = self.bind(e)
+        return symbolic.latex(e) if as_latex else symbolic.text(e)
+
+
 def cmd_symbolic(
     robot: Robot,
     command: str,
@@ -190,25 +219,18 @@ def cmd_symbolic(
     import sympy as sp
 
     from . import symbolic
-    from .symbolic.exact import exact
 
     sym = robot.symbolic()
-    by_name = {s.name: s for s in sym.parameters}
-    unknown = sorted(set(substitute or {}) - set(by_name))
-    if unknown:
-        have = ", ".join(by_name) or "none"
-        raise Error(f"{', '.join(unknown)} is not a parameter of this arm (its parameters: {have})")
-    values = {by_name[k]: exact(v) for k, v in (substitute or {}).items()}
+    ex = _Exact(sym.parameters, substitute)
 
     def show(e: object) -> str:
-        e = sp.sympify(e).subs(values)
-        return symbolic.latex(e) if as_latex else symbolic.text(e)
+        return ex.show(e, as_latex)
 
     name = robot.name or "robot"
     head = f"{name} ({robot.joint_types}), exact; joint variables {', '.join(map(str, sym.q))}"
     if command == "singularity":
         found = sym.singularities(task)
-        body = str(found) if not values else show(sp.Mul(*found.factors.values()))
+        body = str(found) if not ex.values else show(sp.Mul(*found.factors.values()))
         data = {
             "factors": {k: str(v) for k, v in found.factors.items()},
             "conditions": [
@@ -224,7 +246,7 @@ def cmd_symbolic(
         mats, labels = [sym.jacobian(frame)], [f"J ({frame} frame, rows [vx vy vz ωx ωy ωz])"]
     text = "\n".join(f"{lab} =\n{show(m)}" for lab, m in zip(labels, mats, strict=True))
     data = [
-        {"label": lab, "text": show(m), "latex": symbolic.latex(sp.sympify(m).subs(values))}
+        {"label": lab, "text": show(m), "latex": symbolic.latex(ex.bind(m))}
         for lab, m in zip(labels, mats, strict=True)
     ]
     return {"text": f"{head}\n{text}", "json": {"symbolic": data}}
@@ -319,7 +341,6 @@ def cmd_symbolic_dynamics(
     symbols or the model's own) or of a mechanism, in the shorthand: D, C, g and τ = …;
     ``substitute`` binds parameters by name (exactly)."""
     from . import symbolic
-    from .symbolic.exact import exact
 
     if isinstance(model, Robot):
         lag = model.symbolic().lagrangian(inertia=inertia)
@@ -327,16 +348,10 @@ def cmd_symbolic_dynamics(
     else:
         lag = model.symbolic()  # a Mechanism
         what = f"{getattr(model, 'name', None) or 'mechanism'} (mechanism)"
-    by_name = {p.name: p for p in lag.parameters}
-    unknown = sorted(set(substitute or {}) - set(by_name))
-    if unknown:
-        have = ", ".join(by_name) or "none"
-        raise Error(f"{', '.join(unknown)} is not a parameter here (the parameters: {have})")
-    values = {by_name[k]: exact(v) for k, v in (substitute or {}).items()}
+    ex = _Exact(lag.parameters, substitute)
 
     def show(e: object) -> str:
-        e = e.subs(values) if values else e
-        return symbolic.latex(e) if as_latex else symbolic.text(e)
+        return ex.show(e, as_latex)
 
     q = ", ".join(map(str, lag.coordinates))
     parts = [

@@ -308,10 +308,14 @@ class SymbolicRobot:
 
     def axes(self) -> list[tuple[sp.Matrix, sp.Matrix]]:
         """Per joint, its unit axis z_{i-1} and a point o_{i-1} on it, in the base frame."""
-        return [
+        return list(self._axes)
+
+    @cached_property
+    def _axes(self) -> tuple[tuple[sp.Matrix, sp.Matrix], ...]:
+        return tuple(
             (_simplified(P[:3, :3] * sp.Matrix(e.axis)), P[:3, 3])
             for P, e in zip(self._forward[1], self._joints, strict=True)
-        ]
+        )
 
     @property
     def _joints(self) -> list[_Element]:
@@ -383,15 +387,14 @@ class SymbolicRobot:
         """The wrist joint (3, 4 or 5) whose axis frame has its origin where the last three
         axes meet, tested at random configurations; None when they do not meet."""
         rng = np.random.default_rng(7)
-        axes = self.axes()[3:]
+        # The three axes and their points as the columns k4 o4 k5 o5 k6 o6, evaluated at once.
+        columns = sp.Matrix.hstack(*(v for axis in self.axes()[3:] for v in axis))
         # Unbound parameters get generic values: the structure does not depend on them.
         free = {p.name: rng.uniform(0.5, 1.5) for p in self.parameters if p not in self.values}
         for _ in range(3):
             q = rng.uniform(-np.pi, np.pi, self.n)
-            lines = [
-                (self.evaluate(k, q, **free).ravel(), self.evaluate(o, q, **free).ravel())
-                for k, o in axes
-            ]
+            v = self.evaluate(columns, q, **free).T
+            lines = [(v[0], v[1]), (v[2], v[3]), (v[4], v[5])]
             # The point nearest the three lines: Σ (I − k kᵀ)(c − o) = 0.
             A = sum(np.eye(3) - np.outer(k, k) for k, _ in lines)
             b = sum((np.eye(3) - np.outer(k, k)) @ o for k, o in lines)
