@@ -819,13 +819,17 @@ def test_rigid_transforms_are_accepted():
 def test_robot_still_works_after_errors(robot):
     q = np.array([[0.3, -0.4, 0.5, 0.6], [0.1, 0.2, 0.3, 0.4]])
     qd = np.array([0.1, 0.2, 0.3, 0.4])
-    before = (
-        robot.fk(q),
-        robot.jacobian(q),
-        robot.fk_all(q),
-        robot.ee_velocity(q, qd),
-        robot.singularity(q[0]).rank,
-    )
+
+    def results():
+        return (
+            robot.fk(q),
+            robot.jacobian(q),
+            robot.fk_all(q),
+            robot.ee_velocity(q, qd),
+            robot.singularity(q[0]).rank,
+        )
+
+    before = results()
     q_copy, qd_copy = q.copy(), qd.copy()
     bad_calls = [
         lambda: robot.fk([0, 0]),
@@ -840,14 +844,7 @@ def test_robot_still_works_after_errors(robot):
     ]
     for call in bad_calls:
         expect_error(call, Exception)
-    after = (
-        robot.fk(q),
-        robot.jacobian(q),
-        robot.fk_all(q),
-        robot.ee_velocity(q, qd),
-        robot.singularity(q[0]).rank,
-    )
-    for b, a in zip(before, after, strict=True):
+    for b, a in zip(before, results(), strict=True):
         np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(q, q_copy)
     np.testing.assert_array_equal(qd, qd_copy)
