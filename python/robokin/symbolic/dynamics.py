@@ -53,13 +53,8 @@ def _symbols_body(sym: Any, i: int, frame: sp.MatrixBase, planar: bool) -> Body:
     return Body(f"link{k}", m, com[:3, 0], R, inertia)
 
 
-def _model_body(sym: Any, i: int, frame: sp.MatrixBase) -> Body:
+def _model_body(link: Any, i: int, frame: sp.MatrixBase) -> Body:
     """Link i with the numeric arm's own mass, centre of mass and inertia, made exact."""
-    robot = sym._numeric
-    if robot is None:
-        raise ModelError("inertia='model' needs an arm built from a model, not a bare table")
-    movers = [x for x in robot.links if x.row()[0] != "fixed"] if robot.links else robot.joints
-    link = movers[i]
     if link.mass is None:
         raise ModelError(f"link {i + 1} has no mass: inertia='model' needs every link's data")
     com = sp.Matrix([exact(x) for x in (link.com if link.com is not None else (0, 0, 0))])
@@ -73,15 +68,24 @@ def _model_body(sym: Any, i: int, frame: sp.MatrixBase) -> Body:
     return Body(f"link{i + 1}", exact(link.mass), p[:3, 0], frame[:3, :3], inertia)
 
 
+def _moving_links(sym: Any) -> list[Any]:
+    """The numeric arm's links that move (its joints), in order."""
+    robot = sym._numeric
+    if robot is None:
+        raise ModelError("inertia='model' needs an arm built from a model, not a bare table")
+    return [x for x in robot.links if x.row()[0] != "fixed"] if robot.links else robot.joints
+
+
 def serial_lagrangian(sym: Any, inertia: str = "symbols", gravity: Any = None) -> Lagrangian:
     """The :class:`Lagrangian` of the arm ``sym`` (a ``SymbolicRobot``); ``gravity`` is the
     acceleration vector in the base frame, ``(0, 0, −g)`` by default."""
     if inertia not in ("symbols", "model"):
         raise InputError(f"inertia must be 'symbols' or 'model', got {inertia!r}")
     frames = sym.fk_all()[1:]
-    planar = inertia == "symbols" and _is_planar(sym)
-    bodies = [
-        _symbols_body(sym, i, H, planar) if inertia == "symbols" else _model_body(sym, i, H)
-        for i, H in enumerate(frames)
-    ]
+    if inertia == "model":
+        links = _moving_links(sym)
+        bodies = [_model_body(links[i], i, H) for i, H in enumerate(frames)]
+    else:
+        planar = _is_planar(sym)
+        bodies = [_symbols_body(sym, i, H, planar) for i, H in enumerate(frames)]
     return Lagrangian(list(sym.q), bodies, gravity=gravity)
