@@ -550,9 +550,11 @@ class Robot:
         (−π, π] and shifted by ±2π into the joint limits where needed; solutions outside the
         limits are dropped unless ``limits=False``. Duplicates (singular poses) are merged.
         An arm without a closed form raises :class:`ModelError` (use :meth:`ik`)."""
-        # An ndarray's ndim directly: np.ndim costs a tenth of the whole single-pose call.
-        if not info and (T.ndim if isinstance(T, np.ndarray) else np.ndim(T)) == 2:
-            return self._chain.ik_all_exact(T, bool(limits))
+        if not info:
+            # The core tells a single pose from a batch: a check here costs a tenth of the call.
+            q = self._chain.ik_all_one(T, limits)
+            if q is not None:
+                return q
         record, k, family = self._chain.ik_all(T, bool(limits))
         if record.ndim == 1:
             return IKBatch.one(record, k, self.n, family, self.task())

@@ -58,24 +58,25 @@ impl PyChain {
         self.analytic(py).map(|a| a.family().name())
     }
 
-    /// The exact solutions of one pose, shape (k, n): the common call without a record.
-    #[pyo3(signature = (pose, limits=true))]
-    fn ik_all_exact<'py>(
+    /// The exact solutions of one pose, shape (k, n): the common call, without a record. `None`
+    /// when `pose` is not two-dimensional (a batch), which `ik_all` then takes; deciding
+    /// that here saves the caller a tenth of the call.
+    fn ik_all_one<'py>(
         &self,
         py: Python<'py>,
         pose: &Bound<'py, PyAny>,
-        limits: bool,
-    ) -> PyResult<Arr<'py>> {
-        let solver = self.analytic(py)?;
-        let c = poses(pose)?;
-        if !c.leading.is_empty() {
-            return Err(input_error(
-                py,
-                "ik_all_exact takes one pose of shape (4, 4)".into(),
-            ));
+        limits: &Bound<'py, PyAny>,
+    ) -> PyResult<Option<Arr<'py>>> {
+        let two_d = match pose.cast::<PyUntypedArray>() {
+            Ok(a) => a.ndim() == 2,
+            Err(_) => as_f64_array(pose, "T")?.ndim() == 2,
+        };
+        if !two_d {
+            return Ok(None);
         }
-        let mut m = [0.0; 16];
-        m.copy_from_slice(&c.data[..16]);
+        let limits = limits.is_truthy()?;
+        let solver = self.analytic(py)?;
+        let m = one_pose(pose)?;
         let mut sols = Solutions::default();
         no_panic(|| solver.solve(&Transform::from_rows(&m), Options { limits }, &mut sols))
             .map_err(|msg| internal_error(py, msg))?;
@@ -85,7 +86,7 @@ impl PyChain {
         for (row, s) in out.chunks_mut(n.max(1)).zip(exact()) {
             row.copy_from_slice(&s.q[..n]);
         }
-        Ok(arr)
+        Ok(Some(arr))
     }
 
     /// Every analytic solution of each pose: (records (..., 2 + K (n + 7)), K, family name).

@@ -11,7 +11,7 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -182,9 +182,23 @@ fn index_str(leading: &[usize], mut k: usize) -> String {
     format!("[{}]", idx.join(", "))
 }
 
+/// Why a pose (16 values, row-major) is not a rigid homogeneous transform: bottom row
+/// `[0, 0, 0, 1]`, the rotation orthonormal with det +1 to the core's `RIGID_TOL`.
+fn pose_error(m: &[f64; 16]) -> Option<String> {
+    if m[12..] != [0.0, 0.0, 0.0, 1.0] {
+        return Some(format!(
+            "must have bottom row [0, 0, 0, 1], got {:?}",
+            &m[12..]
+        ));
+    }
+    Transform::from_rows(m)
+        .check_rigid(robokin::spatial::RIGID_TOL)
+        .err()
+        .map(|e| format!("must be a rigid transform: its {e}"))
+}
+
 /// Target poses of shape `(4, 4)` or `(..., 4, 4)` as configurations of 16 values (row-major):
-/// finite, bottom row `[0, 0, 0, 1]`, the rotation orthonormal with det +1 to the core's
-/// `RIGID_TOL`. An error names the pose by its index in the batch.
+/// finite and rigid ([`pose_error`]). An error names the pose by its index in the batch.
 fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
     let py = obj.py();
     let arr = as_f64_array(obj, "T")?;
@@ -203,19 +217,7 @@ fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
     c.leading.pop();
     c.count /= 4;
     for (k, m) in c.data.chunks_exact(16).enumerate() {
-        let err = if m[12..] != [0.0, 0.0, 0.0, 1.0] {
-            Some(format!(
-                "must have bottom row [0, 0, 0, 1], got {:?}",
-                &m[12..]
-            ))
-        } else {
-            let rows: &[f64; 16] = m.try_into().expect("chunks of 16");
-            Transform::from_rows(rows)
-                .check_rigid(robokin::spatial::RIGID_TOL)
-                .err()
-                .map(|e| format!("must be a rigid transform: its {e}"))
-        };
-        if let Some(err) = err {
+        if let Some(err) = pose_error(m.try_into().expect("chunks of 16")) {
             let at = if c.leading.is_empty() {
                 String::new()
             } else {
@@ -225,6 +227,31 @@ fn poses<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Configs<'py>> {
         }
     }
     Ok(c)
+}
+
+/// One target pose: a C-ordered float64 (4, 4) array that passes the checks of [`poses`] is
+/// read without its allocations (a tenth of a single analytic IK call); anything else, an
+/// error included, goes through [`poses`].
+fn one_pose(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 16]> {
+    if let Ok(arr) = obj.cast::<PyArray2<f64>>() {
+        if arr.is_c_contiguous() && arr.shape() == [4, 4] {
+            // SAFETY: read under the GIL, copied out at once.
+            if let Ok(s) = unsafe { arr.as_slice() } {
+                let m: [f64; 16] = s.try_into().expect("a 4 x 4 array");
+                if m.iter().all(|x| x.is_finite()) && pose_error(&m).is_none() {
+                    return Ok(m);
+                }
+            }
+        }
+    }
+    let c = poses(obj)?;
+    if !c.leading.is_empty() {
+        return Err(input_error(
+            obj.py(),
+            "T must be one pose of shape (4, 4)".into(),
+        ));
+    }
+    Ok(c.data[..16].try_into().expect("one pose"))
 }
 
 /// A new float64 array of shape `leading + tail`, and its contents to fill (all of them).

@@ -281,6 +281,11 @@ fn minus_turns(x: f64) -> f64 {
 /// Angle to (−π, π].
 #[inline]
 fn wrap(x: f64) -> f64 {
+    // Most angles come from atan2 already in range: then the rounding would return them as
+    // they are, so it is skipped.
+    if x > -PI && x <= PI {
+        return x;
+    }
     let r = minus_turns(x);
     if r <= -PI {
         r + TAU
