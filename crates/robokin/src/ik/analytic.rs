@@ -1196,9 +1196,15 @@ impl Acc<'_, '_> {
             })
         };
         let out = &mut *self.out;
-        if let Some(prev) = out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
-            prev.exact |= part.exact;
-            return;
+        // Two solutions part at the first subproblem whose roots they take differently, on
+        // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
+        // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
+        let unique = part.conditioned;
+        if !unique {
+            if let Some(prev) = out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
+                prev.exact |= part.exact;
+                return;
+            }
         }
         if out.count < MAX_SOLUTIONS {
             out.sol[out.count] = Solution {
