@@ -131,3 +131,21 @@ def test_cli_symbolic_dynamics(capsys):
     assert data["mass_matrix"][0][1] == "(-l1*lc4*m4 + l2*lc3*m3)*cos(q1 - q2)"
     assert main(["dynamics", "--symbolic", "planar_2r", "-p", "l9=1"]) == 2
     assert "l9 is not a parameter" in capsys.readouterr().err
+
+
+def test_cli_symbolic_dynamics_substitutes_in_text_and_json(capsys):
+    from robokin.cli import main
+
+    args = ["dynamics", "--symbolic", "planar_2r", "-p", "m2=2", "-p", "l1=1/2"]
+    assert main(args) == 0
+    assert "d22" not in (text := capsys.readouterr().out) and "2 lc2^2" in text
+    assert main([*args, "--json"]) == 0
+    data = __import__("json").loads(capsys.readouterr().out)["symbolic"]
+    d = [[sp.sympify(x) for x in row] for row in data["mass_matrix"]]
+    m1, lc1, lc2, i1, i2, q2 = sp.symbols("m1 lc1 lc2 I1 I2 q2")
+    assert sp.simplify(d[1][1] - (2 * lc2**2 + i2)) == 0
+    assert sp.simplify(d[0][1] - (2 * lc2**2 + lc2 * sp.cos(q2) + i2)) == 0
+    expected = m1 * lc1**2 + 2 * (sp.Rational(1, 4) + lc2**2 + lc2 * sp.cos(q2)) + i1 + i2
+    assert sp.simplify(d[0][0] - expected) == 0
+    tau = [sp.sympify(e["rhs"]) for e in data["equations"]]
+    assert all(sp.Symbol("l1") not in t.free_symbols for t in tau)

@@ -340,6 +340,8 @@ def cmd_symbolic_dynamics(
     """The Euler–Lagrange equations of an arm (its links as bodies, inertial parameters as
     symbols or the model's own) or of a mechanism, in the shorthand: D, C, g and τ = …;
     ``substitute`` binds parameters by name (exactly)."""
+    import sympy as sp
+
     from . import symbolic
 
     if isinstance(model, Robot):
@@ -354,23 +356,25 @@ def cmd_symbolic_dynamics(
         return ex.show(e, as_latex)
 
     q = ", ".join(map(str, lag.coordinates))
+    # Bound once, so that the text and the JSON show the same (substituted) results.
+    d, c, g = (ex.bind(m) for m in (lag.mass_matrix(), lag.coriolis_matrix(), lag.gravity_vector()))
+    eqs = [(ex.bind(e.lhs), ex.bind(e.rhs)) for e in lag.equations_of_motion()]
     parts = [
-        ("D (mass matrix)", lag.mass_matrix()),
-        ("C (Coriolis matrix, Christoffel form)", lag.coriolis_matrix()),
-        ("g (gravity vector)", lag.gravity_vector()),
+        ("D (mass matrix)", d),
+        ("C (Coriolis matrix, Christoffel form)", c),
+        ("g (gravity vector)", g),
     ]
     text = [f"{what}, Euler–Lagrange equations; coordinates {q}, D q̈ + C q̇ + g = τ"]
     text += [f"{title} =\n{show(m)}" for title, m in parts]
-    eqs = lag.equations_of_motion()
     text.append("equations of motion:")
-    text += [f"  {show(e.lhs)} = {show(e.rhs)}" for e in eqs]
+    text += [f"  {show(lhs)} = {show(rhs)}" for lhs, rhs in eqs]
     data = {
-        "coordinates": [str(c) for c in lag.coordinates],
-        "mass_matrix": [[str(x) for x in row] for row in lag.mass_matrix().tolist()],
-        "coriolis_matrix": [[str(x) for x in row] for row in lag.coriolis_matrix().tolist()],
-        "gravity_vector": [str(x) for x in lag.gravity_vector()],
-        "equations": [{"lhs": str(e.lhs), "rhs": str(e.rhs)} for e in eqs],
-        "latex": [symbolic.latex(e) for e in eqs],
+        "coordinates": [str(x) for x in lag.coordinates],
+        "mass_matrix": [[str(x) for x in row] for row in d.tolist()],
+        "coriolis_matrix": [[str(x) for x in row] for row in c.tolist()],
+        "gravity_vector": [str(x) for x in g],
+        "equations": [{"lhs": str(lhs), "rhs": str(rhs)} for lhs, rhs in eqs],
+        "latex": [symbolic.latex(sp.Eq(lhs, rhs)) for lhs, rhs in eqs],
     }
     return {"text": "\n".join(text), "json": {"symbolic": data}}
 
