@@ -136,9 +136,12 @@ def solvers(Q: np.ndarray) -> tuple[list[Solver], dict[str, float]]:
 
         return solve
 
-    def rk_solve(k: int) -> np.ndarray | None:
-        r = robot.ik(T_rk[k])
-        return r.q if r.success else None
+    def rk_solve(method: str) -> Callable[[int], np.ndarray | None]:
+        def solve(k: int) -> np.ndarray | None:
+            r = robot.ik(T_rk[k], method=method)
+            return r.q if r.success else None
+
+        return solve
 
     def lm(tol: float) -> Callable[[int], np.ndarray | None]:
         def solve(k: int) -> np.ndarray | None:
@@ -148,7 +151,22 @@ def solvers(Q: np.ndarray) -> tuple[list[Solver], dict[str, float]]:
         return solve
 
     rows = [
-        Solver("robokin", f"robot.ik(T), tol={TOL:g}", rk_solve, robot.fk, T_rk),
+        Solver(
+            "robokin",
+            f'robot.ik(T, method="numeric"), tol={TOL:g}',
+            rk_solve("numeric"),
+            robot.fk,
+            T_rk,
+            "Levenberg-Marquardt",
+        ),
+        Solver(
+            "robokin",
+            "robot.ik(T)",
+            rk_solve("auto"),
+            robot.fk,
+            T_rk,
+            "default: the closed-form solution nearest q0",
+        ),
         Solver(
             "RTB",
             "ets.ik_LM(T)",
@@ -218,7 +236,7 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     first = rows[0]
-    batch_env = {"ik": rk.models.load("ur5").ik, "T": first.targets}
+    batch_env = {"ik": rk.models.load("ur5").ik, "T": first.targets, "m": "numeric"}
     group = Group(
         f"numeric IK, UR5, {count:,} targets (time to solve all of them)",
         [
@@ -228,8 +246,8 @@ def main(argv: list[str] | None = None) -> int:
         + [
             Case(
                 "robokin",
-                f"robot.ik(T_all), tol={TOL:g}",
-                "ik(T)",
+                f'robot.ik(T_all, method="numeric"), tol={TOL:g}',
+                "ik(T, method=m)",
                 batch_env,
                 note="one call, parallel, GIL released",
             )
@@ -254,7 +272,8 @@ def main(argv: list[str] | None = None) -> int:
         )
 
     mine = accuracy(first)
-    goals = [Goal("robokin ik at most a quarter of ik_LM's time", group, [group.cases[1]], 4.0)]
+    lm_case = group.cases[2]  # after robokin's numeric and default rows
+    goals = [Goal("robokin numeric ik at most a quarter of ik_LM's time", group, [lm_case], 4.0)]
     print("\ngoals")
     for goal in goals:
         ((median, best),) = goal.ratios()

@@ -159,8 +159,9 @@ def test_unreachable_targets_give_a_status_and_the_nearest_configuration():
 
 def test_running_out_of_iterations_is_a_status():
     ur5 = rk.models.load("ur5")
-    res = ur5.ik(ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3]), max_iterations=1, restarts=0)
-    assert not res.success and res.status == "max_iterations"
+    T = ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3])
+    res = ur5.ik(T, max_iterations=1, restarts=0, method="numeric")
+    assert not res.success and res.status == "max_iterations" and res.method == "numeric"
     assert res.iterations == 2  # the attempt and the polish of its end, one step each
     assert np.all(np.isfinite(res.q)) and res.error[0] > TOL
 
@@ -223,9 +224,11 @@ def test_redundant_arm_prefers_solutions_near_q0():
 
 def test_result_reads_well():
     ur5 = rk.models.load("ur5")
-    res = ur5.ik(ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3]))
+    T = ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3])
+    res = ur5.ik(T, method="numeric")
     text = str(res)
     assert text.startswith("IK converged after") and "q = [0.1" in text and "rad" in text
+    assert str(ur5.ik(T)).startswith("IK converged (closed form)\n  q = [0.1")
     assert res.position_error == res.error[0] and res.orientation_error == res.error[1]
     batch = ur5.ik(ur5.fk(ur5.random_q(4, rng=1)))
     assert str(batch).startswith("IK of 4 poses: 4 succeeded (4 converged)")
@@ -306,6 +309,11 @@ def test_cli_from_q_and_json(capsys):
     ur5 = rk.models.load("ur5")
     np.testing.assert_allclose(ur5.fk(data["q"]), data["target"], atol=2 * TOL)
     assert max(data["error"]["position"], data["error"]["orientation"]) <= TOL
+    assert data["method"] == "analytic" and data["iterations"] == 0
+    argv = ["ik", "ur5", "--from-q", "0.1 -1 1 0.5 0.2 0.3", "--method", "numeric", "--json"]
+    code, out, _ = run(capsys, *argv)
+    data = json.loads(out)
+    assert code == 0 and data["method"] == "numeric" and data["iterations"] > 0
 
 
 def test_cli_xyz_rpy_and_pose(capsys):
@@ -354,3 +362,56 @@ def test_cli_errors_exit_2(capsys, argv, fragment):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
     assert err.startswith("robokin: error:") and fragment in err
+
+
+# --------------------------------------------------------------- the closed form, where it applies
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur10e", "puma560", "stanford"])
+def test_arms_with_a_closed_form_answer_with_the_solution_nearest_q0(name):
+    robot = rk.models.load(name)
+    rng = np.random.default_rng(3)
+    Q = robot.random_q(50, rng=rng)
+    T = robot.fk(Q)
+    near = robot.ik(T, Q + rng.uniform(-0.01, 0.01, Q.shape))
+    assert np.all(near.method == "analytic") and np.all(near.iterations == 0)
+    assert np.all(near.success) and np.max(near.error) <= TOL
+    assert np.max(np.abs(near.q - Q)) < 1e-8  # q itself is the nearest solution
+    # From anywhere: the nearest of ik_all's solutions (turns: within the limits towards q0).
+    q0 = robot.random_q(50, rng=rng)
+    res = robot.ik(T, q0)
+    revolute = np.array([t == "R" for t in robot.joint_types])
+    lim = robot.qlim
+    for k in range(len(T)):
+        best = np.inf
+        for s in robot.ik_all(T[k]):
+            turns = np.where(revolute, np.round((q0[k] - s) / (2 * np.pi)), 0.0)
+            shifted = s + 2 * np.pi * turns
+            inside = (shifted >= lim[:, 0]) & (shifted <= lim[:, 1])
+            s = np.where(inside, shifted, s)
+            best = min(best, float(np.sum((s - q0[k]) ** 2)))
+        assert res.method[k] == "analytic"
+        assert np.sum((res.q[k] - q0[k]) ** 2) == pytest.approx(best, abs=1e-9)
+        assert np.all((res.q[k] >= lim[:, 0]) & (res.q[k] <= lim[:, 1]))
+    np.testing.assert_allclose(robot.fk(res.q), T, atol=1e-10)
+
+
+def test_the_closed_form_leaves_partial_masks_unreachable_targets_and_numeric_to_the_search():
+    ur5 = rk.models.load("ur5")
+    T = ur5.fk([0.1, -1.0, 1.0, 0.5, 0.2, 0.3])
+    assert ur5.ik(T, mask="position").method == "numeric"
+    assert ur5.ik(T, method="numeric").iterations > 0
+    far = np.eye(4)
+    far[0, 3] = 3.0
+    res = ur5.ik(far)
+    assert res.method == "numeric" and res.status == "unreachable"
+    # A tolerance below the closed form's rounding: the search starts from its answer.
+    tight = ur5.ik(T, tol=1e-300, max_iterations=3, restarts=0)
+    assert (
+        tight.method == "numeric"
+        and np.max(np.abs(tight.q - [0.1, -1.0, 1.0, 0.5, 0.2, 0.3])) < 1e-9
+    )
+    # Arms without a closed form search, whatever the method.
+    assert rk.models.load("panda").ik(rk.models.load("panda").fk(np.zeros(7))).method == "numeric"
+    with pytest.raises(rk.InputError, match="method must be one of auto, numeric"):
+        ur5.ik(T, method="fast")

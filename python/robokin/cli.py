@@ -285,7 +285,7 @@ def cmd_ik(robot: Robot, args: argparse.Namespace) -> dict:
     if args.all:
         return _ik_all(robot, target)
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
-    r = robot.ik(target, q0, tol=args.tol, mask=args.mask, seed=args.seed)
+    r = robot.ik(target, q0, tol=args.tol, mask=args.mask, seed=args.seed, method=args.method)
     head = f"{robot.name or 'robot'} ({robot.n} joints, {robot.joint_types})"
     text = f"{head}\ntarget T =\n{format_matrix(target)}\n{r}"
     data = {
@@ -294,6 +294,7 @@ def cmd_ik(robot: Robot, args: argparse.Namespace) -> dict:
         "success": r.success,
         "status": r.status,
         "iterations": r.iterations,
+        "method": r.method,
         "error": {"position": r.error[0], "orientation": r.error[1]},
     }
     return {"text": text, "json": data, "code": 0 if r.success else 1}
@@ -465,6 +466,12 @@ def _parser() -> argparse.ArgumentParser:
     ikp.add_argument("--tol", type=float, default=1e-10, help="error tolerance (default 1e-10)")
     ikp.add_argument("--mask", help="rows to solve for, e.g. 'position', 'x y ωz' (default: auto)")
     ikp.add_argument("--seed", type=int, default=0, help="seed of the random restarts")
+    ikp.add_argument(
+        "--method",
+        choices=["auto", "numeric"],
+        default="auto",
+        help="auto: the closed-form solution nearest q0 where the arm has one (default)",
+    )
     ikp.add_argument(
         "--all",
         action="store_true",

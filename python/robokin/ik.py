@@ -16,6 +16,11 @@ from .report import fmt_number
 STATUSES = tuple(_core.Chain.ik_status_names())  # converged, max_iterations, unreachable
 _STATUS_ARRAY = np.array(STATUSES)
 _CONVERGED = STATUSES.index("converged")
+#: ``Robot.ik(method=…)``: "auto" lets an arm with a closed form answer with it.
+METHODS = ("auto", "numeric")
+#: What answered, by the core's 0/1 flag.
+_METHOD_NAMES = ("numeric", "analytic")
+_METHOD_ARRAY = np.array(_METHOD_NAMES)
 _POSITION = (1.0, 1.0, 1.0, 0.0, 0.0, 0.0)
 _MASK_WORDS = {"xyz": _POSITION, "position": _POSITION, "translation": _POSITION}
 
@@ -30,7 +35,9 @@ class IKResult:
       ``"converged"``, ``"max_iterations"`` (an attempt was still improving when its iterations
       ran out) or ``"unreachable"`` (every attempt ended at a least-squares minimum with a
       residual: out of reach, or out of reach within the joint limits);
-    - ``iterations``: trial steps over all attempts;
+    - ``iterations``: trial steps over all attempts (0 when the closed form answered);
+    - ``method``: ``"analytic"`` when the answer is the arm's closed-form solution nearest
+      ``q0`` (see :meth:`robokin.Robot.ik`), ``"numeric"`` when it is the search's;
     - ``error``: ``(position, orientation)``, ``‖p* − p‖`` in metres and ``‖log(R* Rᵀ)‖`` (the
       rotation angle between target and reached pose) in radians, over the rows of the mask
       only (a direction the mask leaves out counts 0); shape (..., 2) for a batch.
@@ -41,6 +48,7 @@ class IKResult:
     status: str | np.ndarray
     iterations: int | np.ndarray
     error: tuple[float, float] | np.ndarray
+    method: str | np.ndarray = "numeric"
 
     @property
     def position_error(self) -> float | np.ndarray:
@@ -55,7 +63,13 @@ class IKResult:
             qs = ", ".join(fmt_number(x, 10, 0.0) for x in self.q)
             pos, ori = (f"{e:.3g}" for e in self.error)
             return (
-                f"IK {self.status} after {self.iterations} iterations\n"
+                f"IK {self.status} "
+                + (
+                    "(closed form)"
+                    if self.method == "analytic"
+                    else f"after {self.iterations} iterations"
+                )
+                + "\n"
                 f"  q = [{qs}]\n"
                 f"  error: position {pos} m, orientation {ori} rad"
             )
@@ -118,10 +132,13 @@ def solve(
     max_iterations: int,
     restarts: int,
     seed: int,
+    method: str,
 ) -> IKResult:
     """Broadcasts the arguments of :meth:`robokin.Robot.ik` (``T`` and ``q0`` as float
     arrays), runs the core solver (which checks them) and unpacks its output."""
     n = chain.n
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer):
         raise InputTypeError(f"tol must be a number, got {tol!r}")
     lead = T.shape[:-2]
@@ -149,6 +166,7 @@ def solve(
         _count(max_iterations, "max_iterations"),
         _count(restarts, "restarts"),
         _count(seed, "seed"),
+        method == "auto",
     )
     if not lead:
         code = int(out[n])
@@ -157,7 +175,8 @@ def solve(
             success=code == _CONVERGED,
             status=STATUSES[code],
             iterations=int(out[n + 1]),
-            error=(float(out[n + 2]), float(out[n + 3])),
+            error=(float(out[n + 3]), float(out[n + 4])),
+            method=_METHOD_NAMES[int(out[n + 2])],
         )
     codes = out[..., n].astype(np.intp)
     return IKResult(
@@ -165,5 +184,6 @@ def solve(
         success=codes == _CONVERGED,
         status=_STATUS_ARRAY[codes],
         iterations=out[..., n + 1].astype(np.int64),
-        error=np.ascontiguousarray(out[..., n + 2 :]),
+        error=np.ascontiguousarray(out[..., n + 3 :]),
+        method=_METHOD_ARRAY[out[..., n + 2].astype(np.intp)],
     )

@@ -403,8 +403,17 @@ class Robot:
         max_iterations: int = 100,
         restarts: int = 50,
         seed: int = 0,
+        method: str = "auto",
     ) -> ik.IKResult:
-        """Numeric inverse kinematics: joint values whose :meth:`fk` is the pose ``T``.
+        """Inverse kinematics: joint values whose :meth:`fk` is the pose ``T``, near ``q0``.
+
+        ``method="auto"`` (default): an arm with a closed form (:meth:`ik_all`; 6-joint
+        families, which solve the whole pose) answers a target under the full mask with its
+        exact solution within the limits nearest ``q0`` (least ``Σ (q_i − q0_i)²``, revolute
+        joints moved by whole turns towards ``q0`` where the limits allow), without a search:
+        ``method`` of the result is then ``"analytic"`` and ``iterations`` 0. Any other arm,
+        mask or target (one out of reach has no exact solution) gets the numeric search
+        below, as does ``method="numeric"`` always.
 
         Minimises ``½ eᵀ W e`` with ``e = [p* − p(q); log(R* R(q)ᵀ)]`` (position error and
         rotation vector, base frame) by Levenberg–Marquardt steps ``(Jᵀ W J + λ I) h = Jᵀ W e``
@@ -431,6 +440,7 @@ class Robot:
             max_iterations=max_iterations,
             restarts=restarts,
             seed=seed,
+            method=method,
         )
 
     # ------------------------------------------------------------------------------- dynamics

@@ -36,7 +36,7 @@ fn write_record(s: &Solutions, n: usize, k: usize, o: &mut [f64]) {
 
 impl PyChain {
     /// The chain's analytic solver, built once.
-    fn analytic(&self, py: Python<'_>) -> PyResult<&Analytic> {
+    pub(crate) fn analytic(&self, py: Python<'_>) -> PyResult<&Analytic> {
         // Reading the geometry runs under the panic guard like every kernel.
         self.ik
             .get_or_init(|| {

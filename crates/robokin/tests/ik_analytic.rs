@@ -400,3 +400,89 @@ fn no_family_is_a_model_error() {
     let e = Analytic::new(&c).unwrap_err();
     assert!(e.0.contains("robot.ik"), "{}", e.0);
 }
+
+/// The numeric solver with the closed form: the exact solution nearest q0, without a search;
+/// a partial mask or an unreachable target leaves it to the search.
+#[test]
+fn numeric_ik_takes_the_closed_form_solution_nearest_q0() {
+    use robokin::ik::numeric::{Options as NumericOptions, Solver, Status};
+    let mut rng = robokin::rng::SplitMix64::new(11);
+    for c in [ur5(), puma(), stanford()] {
+        let analytic = Analytic::new(&c).unwrap();
+        let mut solver = Solver::new(&c, [1.0; 6], 6)
+            .unwrap()
+            .with_closed_form(&analytic);
+        let opts = NumericOptions::default();
+        let mut sols = Solutions::default();
+        for _ in 0..100 {
+            let q: Vec<f64> = c
+                .joints()
+                .iter()
+                .map(|j| match j.kind {
+                    JointKind::Revolute => (rng.next_f64() - 0.5) * TAU,
+                    JointKind::Prismatic => rng.next_f64() - 0.5,
+                })
+                .collect();
+            let t = fk(&c, &q);
+            // q0 a little off q: q is the nearest solution.
+            let q0: Vec<f64> = q
+                .iter()
+                .map(|x| x + 0.01 * (rng.next_f64() - 0.5))
+                .collect();
+            let mut out = [0.0; 6];
+            let r = solver.solve(&t, Some(&q0), &opts, &mut out).unwrap();
+            assert!(r.closed_form && r.status == Status::Converged && r.iterations == 0);
+            assert!(r.position_error <= 1e-10 && r.orientation_error <= 1e-10);
+            for i in 0..6 {
+                assert!((out[i] - q[i]).abs() < 1e-8, "{out:?} vs {q:?}");
+            }
+            // q0 anywhere: the answer is the exact solution nearest it, by angle for these
+            // joints without limits (their answer is wrapped into (−π, π]).
+            let far: Vec<f64> = (0..6).map(|_| (rng.next_f64() - 0.5) * 3.0 * TAU).collect();
+            let r = solver.solve(&t, Some(&far), &opts, &mut out).unwrap();
+            assert!(r.closed_form && out.iter().all(|x| x.abs() <= PI));
+            analytic.solve(&t, Options { limits: true }, &mut sols);
+            let angle = |x: f64| x - TAU * (x / TAU).round();
+            let dist = |s: &[f64]| {
+                (0..6)
+                    .map(|i| match c.joints()[i].kind {
+                        JointKind::Revolute => angle(s[i] - far[i]).powi(2),
+                        JointKind::Prismatic => (s[i] - far[i]).powi(2),
+                    })
+                    .sum::<f64>()
+            };
+            let nearest = sols
+                .as_slice()
+                .iter()
+                .filter(|s| s.exact)
+                .map(|s| dist(&s.q))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                (dist(&out) - nearest).abs() < 1e-9,
+                "{} vs {nearest}",
+                dist(&out)
+            );
+        }
+        // A position-only mask: the search.
+        let mut partial = Solver::new(&c, [1.0, 1.0, 1.0, 0.0, 0.0, 0.0], 3)
+            .unwrap()
+            .with_closed_form(&analytic);
+        let t = fk(&c, &[0.3; 6]);
+        let mut out = [0.0; 6];
+        let r = partial.solve(&t, None, &opts, &mut out).unwrap();
+        assert!(!r.closed_form && r.success());
+    }
+    // Out of reach: no exact solution, the search reports it.
+    let c = ur5();
+    let analytic = Analytic::new(&c).unwrap();
+    let mut solver = Solver::new(&c, [1.0; 6], 6)
+        .unwrap()
+        .with_closed_form(&analytic);
+    let mut t = Transform::IDENTITY;
+    t.p = [3.0, 0.0, 0.0];
+    let mut out = [0.0; 6];
+    let r = solver
+        .solve(&t, None, &NumericOptions::default(), &mut out)
+        .unwrap();
+    assert!(!r.closed_form && r.status == Status::Unreachable);
+}

@@ -38,7 +38,11 @@
 //! no attempt converges, the best one is polished: followed until `F` stops falling at all, to
 //! the least-squares minimum, the closest the arm gets. Unlimited revolute joints of the answer
 //! are wrapped into (−π, π]. Nothing is allocated per solve: [`Solver`] holds the scratch.
+//!
+//! Given the arm's closed form ([`Solver::with_closed_form`]), a full-pose target is first
+//! answered by it: the exact solution within the limits nearest the preference, no search.
 
+use super::analytic::{self, Analytic, Solutions};
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::cholesky_solve;
 use crate::model::{Chain, JointKind};
@@ -126,8 +130,11 @@ pub struct Outcome {
     pub status: Status,
     /// Iterations over all attempts.
     pub iterations: usize,
-    /// Attempts made (1 + restarts used).
+    /// Attempts made (1 + restarts used); 0 when the closed form answered.
     pub attempts: usize,
+    /// The configuration is the arm's closed-form solution nearest `q0` (see
+    /// [`Solver::with_closed_form`]), not the end of a numeric search.
+    pub closed_form: bool,
     /// `‖p* − p‖` over the masked position rows.
     pub position_error: f64,
     /// `‖log(R* Rᵀ)‖` over the masked orientation rows.
@@ -273,6 +280,9 @@ pub struct Solver<'c> {
     null: Vec<f64>,
     jjt: [f64; 36],
     y: [f64; 6],
+    /// The arm's closed form, used for full-pose targets (see [`Solver::with_closed_form`]).
+    closed_form: Option<&'c Analytic>,
+    solutions: Solutions,
 }
 
 impl<'c> Solver<'c> {
@@ -326,7 +336,58 @@ impl<'c> Solver<'c> {
             null: vec![0.0; n],
             jjt: [0.0; 36],
             y: [0.0; 6],
+            closed_form: None,
+            solutions: Solutions::default(),
         })
+    }
+
+    /// Answers with the closed form where it applies: of `analytic`'s exact solutions within
+    /// the limits, the one nearest `q0` (least `Σ (q_i − q0_i)²`, revolute joints shifted by
+    /// whole turns towards `q0` where the limits allow). It applies when the family solves the
+    /// whole pose and the mask weighs all six rows; otherwise, and when the target has no
+    /// exact solution (out of reach), the numeric search runs as without it. `analytic` must
+    /// be this solver's chain's.
+    pub fn with_closed_form(mut self, analytic: &'c Analytic) -> Self {
+        let full_pose = !analytic.family().reduced() && self.weights.iter().all(|&w| w > 0.0);
+        if full_pose {
+            self.closed_form = Some(analytic);
+        }
+        self
+    }
+
+    /// The closed-form solution of `target` nearest `self.pref` into `self.best`; false when
+    /// there is none (no closed form here, or no exact solution within the limits).
+    fn nearest_closed_form(&mut self, target: &Transform) -> bool {
+        let Some(analytic) = self.closed_form else {
+            return false;
+        };
+        analytic.solve(
+            target,
+            analytic::Options { limits: true },
+            &mut self.solutions,
+        );
+        let mut best_d = f64::INFINITY;
+        for sol in self.solutions.as_slice().iter().filter(|s| s.exact) {
+            let mut d = 0.0;
+            for i in 0..self.q.len() {
+                let mut x = sol.q[i];
+                if self.turns[i] || self.wraps[i] {
+                    // Whole turns towards the preference, as far as the limits allow.
+                    let turns = ((self.pref[i] - x) / (2.0 * PI)).round();
+                    let shifted = x + 2.0 * PI * turns;
+                    if shifted >= self.lower[i] && shifted <= self.upper[i] {
+                        x = shifted;
+                    }
+                }
+                self.trial[i] = x;
+                d += (x - self.pref[i]) * (x - self.pref[i]);
+            }
+            if d < best_d {
+                best_d = d;
+                self.best.copy_from_slice(&self.trial);
+            }
+        }
+        best_d.is_finite()
     }
 
     /// Solves for `target` from `q0` (default: the middle of the limits), writing the best
@@ -352,13 +413,29 @@ impl<'c> Solver<'c> {
             Some(q0) => self.pref.copy_from_slice(q0),
             None => self.pref.copy_from_slice(&self.middle),
         }
+        let closed_form = self.nearest_closed_form(target);
+        if closed_form {
+            let (pe, oe) = self.finish(target, out);
+            if pe <= opts.tol && oe <= opts.tol {
+                return Ok(Outcome {
+                    status: Status::Converged,
+                    iterations: 0,
+                    attempts: 0,
+                    closed_form: true,
+                    position_error: pe,
+                    orientation_error: oe,
+                });
+            }
+            // A tolerance below the closed form's rounding: the search starts from it.
+        }
         let mut rng = SplitMix64::new(opts.seed);
         let (mut iterations, mut best_f, mut out_of_iterations) = (0, f64::INFINITY, false);
         let mut attempts = 0;
         let mut converged = false;
         while attempts <= opts.restarts {
             if attempts == 0 {
-                self.q.copy_from_slice(&self.pref);
+                let start = if closed_form { &self.best } else { &self.pref };
+                self.q.copy_from_slice(start);
             } else {
                 for (qi, &(lo, hi)) in self.q.iter_mut().zip(&self.sample) {
                     *qi = lo + (hi - lo) * rng.next_f64();
@@ -391,16 +468,7 @@ impl<'c> Solver<'c> {
             }
             converged = end == End::Converged;
         }
-        for (i, x) in self.best.iter_mut().enumerate() {
-            if self.wraps[i] {
-                // Into (−π, π]: rem_euclid gives [0, 2π).
-                let r = (*x + PI).rem_euclid(2.0 * PI) - PI;
-                *x = if r == -PI { PI } else { r };
-            }
-        }
-        out[..n].copy_from_slice(&self.best);
-        let e = pose_error(target, &fk(self.chain, &self.best));
-        let (pe, oe) = self.error_norms(&e);
+        let (pe, oe) = self.finish(target, out);
         let status = if converged {
             Status::Converged
         } else if out_of_iterations {
@@ -412,9 +480,25 @@ impl<'c> Solver<'c> {
             status,
             iterations,
             attempts,
+            closed_form: false,
             position_error: pe,
             orientation_error: oe,
         })
+    }
+
+    /// Writes `self.best` into `out`, unlimited revolute joints wrapped into (−π, π], and
+    /// returns its error norms.
+    fn finish(&mut self, target: &Transform, out: &mut [f64]) -> (f64, f64) {
+        for (i, x) in self.best.iter_mut().enumerate() {
+            if self.wraps[i] {
+                // Into (−π, π]: rem_euclid gives [0, 2π).
+                let r = (*x + PI).rem_euclid(2.0 * PI) - PI;
+                *x = if r == -PI { PI } else { r };
+            }
+        }
+        out[..self.best.len()].copy_from_slice(&self.best);
+        let e = pose_error(target, &fk(self.chain, &self.best));
+        self.error_norms(&e)
     }
 
     /// Position and orientation error norms over the weighted rows.
