@@ -114,8 +114,13 @@ def mask_weights(mask: str | Sequence[Any] | np.ndarray | None) -> list[float] |
     return [float(x) for x in w]
 
 
+# Tuples, not `int | np.integer` unions: a union is built anew at each call.
+_INTEGER = (int, np.integer)
+_NUMBER = (int, float, np.floating, np.integer)
+
+
 def _count(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+    if isinstance(value, bool) or not isinstance(value, _INTEGER):
         raise InputTypeError(f"{name} must be an integer, got {value!r}")
     if value < 0:
         raise InputError(f"{name} must be >= 0, got {value}")
@@ -139,7 +144,7 @@ def solve(
     n = chain.n
     if method not in METHODS:
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-    if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer):
+    if isinstance(tol, bool) or not isinstance(tol, _NUMBER):
         raise InputTypeError(f"tol must be a number, got {tol!r}")
     lead = T.shape[:-2]
     # Broadcast only arguments of the right kinds of shapes: the core names the others.
@@ -169,14 +174,14 @@ def solve(
         method == "auto",
     )
     if not lead:
-        code = int(out[n])
+        code, iterations, closed_form, pe, oe = out[n:].tolist()
         return IKResult(
             q=out[:n].copy(),
             success=code == _CONVERGED,
-            status=STATUSES[code],
-            iterations=int(out[n + 1]),
-            error=(float(out[n + 3]), float(out[n + 4])),
-            method=_METHOD_NAMES[int(out[n + 2])],
+            status=STATUSES[int(code)],
+            iterations=int(iterations),
+            error=(pe, oe),
+            method=_METHOD_NAMES[int(closed_form)],
         )
     codes = out[..., n].astype(np.intp)
     return IKResult(
