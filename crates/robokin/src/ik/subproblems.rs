@@ -690,8 +690,8 @@ pub fn circles(
         exact: [false; 4],
         count,
     };
-    for i in 0..count {
-        let (s, c) = sin_cos(phi[i]);
+    for (i, &angle) in phi.iter().enumerate().take(count) {
+        let (s, c) = sin_cos(angle);
         let x = [c, s];
         let wx = mv(&w, x);
         let yv = [u[0] - wx[0], u[1] - wx[1]];
@@ -700,7 +700,7 @@ pub fn circles(
         // The residual of the original equations (`m x + n y = d`).
         let (mx, ny) = (mv(&m, x), mv(&n, [cy, sy]));
         out.exact[i] = (0..2).all(|r| (mx[r] + ny[r] - d[r]).abs() <= EXACT_TOL * size[r]);
-        out.theta[i] = if swap { (psi, phi[i]) } else { (phi[i], psi) };
+        out.theta[i] = if swap { (psi, angle) } else { (angle, psi) };
     }
     Ok(out)
 }
