@@ -2,7 +2,7 @@
 //! pose came from is among them, families are found from geometry, singular poses flag their
 //! free joints.
 
-use robokin::ik::analytic::{Analytic, Family, Free, Options, Position, Solutions};
+use robokin::ik::analytic::{Analytic, Family, Free, Options, Order, Position, Solutions, Tail};
 use robokin::kinematics::fk;
 use robokin::spatial::Transform;
 use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
@@ -165,7 +165,12 @@ fn round_trip(c: &Chain, family: Family, trials: usize, seed: u64) -> Vec<usize>
 
 #[test]
 fn ur5_eight_solutions() {
-    let counts = round_trip(&ur5(), Family::ThreeParallel, 300, 1);
+    let counts = round_trip(
+        &ur5(),
+        Family::ThreeParallel(Tail::Intersecting56, Order::Forward),
+        300,
+        1,
+    );
     assert!(counts.iter().filter(|&&k| k == 8).count() > 200);
 }
 
@@ -173,13 +178,13 @@ fn ur5_eight_solutions() {
 fn puma_and_stanford() {
     round_trip(
         &puma(),
-        Family::SphericalWrist(Position::Intersecting12),
+        Family::SphericalWrist(Position::Intersecting12, Order::Forward),
         300,
         2,
     );
     round_trip(
         &stanford(),
-        Family::SphericalWrist(Position::Intersecting12Prismatic),
+        Family::SphericalWrist(Position::Intersecting12Prismatic, Order::Forward),
         300,
         3,
     );
@@ -267,7 +272,7 @@ fn random_spherical_wrist_and_three_parallel_arms() {
                     row(R, r(), 0.3 * r(), 0.5 * r(), alpha(a2)),
                     row(R, r(), 0.2 * r(), 0.4 * r(), alpha(a3)),
                 ],
-                Family::SphericalWrist(Position::Intersecting12),
+                Family::SphericalWrist(Position::Intersecting12, Order::Forward),
             )
         } else {
             (
@@ -276,7 +281,7 @@ fn random_spherical_wrist_and_three_parallel_arms() {
                     row(R, r(), 0.3 * r(), 0.5 * r(), 0.0),
                     row(R, r(), 0.2 * r(), 0.4 * r(), alpha(a3)),
                 ],
-                Family::SphericalWrist(Position::Parallel23),
+                Family::SphericalWrist(Position::Parallel23, Order::Forward),
             )
         };
         let rows: Vec<DhRow> = first.into_iter().chain(wrist).collect();
@@ -297,7 +302,7 @@ fn random_spherical_wrist_and_three_parallel_arms() {
         ];
         round_trip(
             &chain(&ur_like, base, Transform::IDENTITY),
-            Family::ThreeParallel,
+            Family::ThreeParallel(Tail::Intersecting56, Order::Forward),
             20,
             200 + k,
         );
@@ -399,4 +404,80 @@ fn no_family_is_a_model_error() {
     let c = chain(&rows, Transform::IDENTITY, Transform::IDENTITY);
     let e = Analytic::new(&c).unwrap_err();
     assert!(e.0.contains("robot.ik"), "{}", e.0);
+}
+
+#[test]
+fn random_arms_of_the_subproblem_5_and_6_families() {
+    let mut rng = Rng::new(21);
+    for k in 0..24 {
+        let mut r = || rng.next();
+        // Away from 0 and ±π: no accidental parallel axes.
+        let alpha = |x: f64| FRAC_PI_2 * (1.0 + 0.8 * x);
+        // Lengths away from 0: no accidental intersections.
+        let len = |x: f64, s: f64| s * (0.3 + 0.7 * x.abs()).copysign(x);
+        let v: Vec<f64> = (0..24).map(|_| r()).collect();
+        let general = [
+            row(R, v[0], len(v[1], 0.5), len(v[2], 0.3), alpha(v[3])),
+            row(R, v[4], len(v[5], 0.3), len(v[6], 0.5), alpha(v[7])),
+            row(R, v[8], len(v[9], 0.2), len(v[10], 0.4), alpha(v[11])),
+        ];
+        let wrist = [
+            row(R, v[12], len(v[13], 0.3), 0.0, alpha(v[14])),
+            row(R, v[15], 0.0, 0.0, alpha(v[16])),
+            row(R, v[17], len(v[18], 0.2), len(v[19], 0.1), v[20]),
+        ];
+        // The spherical wrist after general axes 1, 2, 3 (SP5), or, reversed, at the base.
+        let (rows, family): (Vec<DhRow>, Family) = if k % 4 == 0 {
+            let rows = general.into_iter().chain(wrist).collect();
+            (
+                rows,
+                Family::SphericalWrist(Position::General, Order::Forward),
+            )
+        } else if k % 4 == 1 {
+            let base = [
+                row(R, v[0], len(v[1], 0.5), 0.0, alpha(v[3])),
+                row(R, v[4], 0.0, 0.0, alpha(v[7])),
+                row(R, v[8], len(v[9], 0.2), len(v[10], 0.4), alpha(v[11])),
+            ];
+            let rest = [
+                row(R, v[12], len(v[13], 0.3), len(v[21], 0.3), alpha(v[14])),
+                row(R, v[15], len(v[22], 0.2), len(v[23], 0.2), alpha(v[16])),
+                row(R, v[17], len(v[18], 0.2), len(v[19], 0.1), v[20]),
+            ];
+            let rows = base.into_iter().chain(rest).collect();
+            (
+                rows,
+                Family::SphericalWrist(Position::General, Order::Reversed),
+            )
+        } else {
+            // Three parallel axes, 2, 3, 4 (α2 = α3 = 0) or 3, 4, 5 (α3 = α4 = 0), the axes
+            // after (before) them not intersecting (a5 ≠ 0, a1 ≠ 0).
+            let (first, order) = if k % 4 == 2 {
+                (1, Order::Forward)
+            } else {
+                (2, Order::Reversed)
+            };
+            let rows = (0..6)
+                .map(|i| {
+                    let parallel = i == first || i == first + 1;
+                    row(
+                        R,
+                        v[4 * i],
+                        len(v[4 * i + 1], 0.3),
+                        len(v[4 * i + 2], if parallel { 0.5 } else { 0.2 }),
+                        if parallel { 0.0 } else { alpha(v[4 * i + 3]) },
+                    )
+                })
+                .collect();
+            (rows, Family::ThreeParallel(Tail::General, order))
+        };
+        let base = Transform::rot_x(v[21]).compose(&Transform::translation([v[22], v[23], 0.1]));
+        let counts = round_trip(
+            &chain(&rows, base, Transform::rot_z(v[2])),
+            family,
+            20,
+            300 + k,
+        );
+        assert!(counts.iter().all(|&n| n <= 8));
+    }
 }

@@ -31,7 +31,7 @@
 
 use super::subproblems::{
     atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, rotate_sin_cos, sp1,
-    sp2, sp3, sp4, Angle, Angles, Mat3, Sp3, Sp4,
+    sp2, sp3, sp4, sp5, sp6, Angle, Angles, Mat3, Sp3, Sp4,
 };
 use crate::kinematics::{fk, jacobian_into, Frame};
 use crate::linalg::svd;
@@ -122,6 +122,28 @@ pub enum Position {
     Parallel23,
     /// Axes 1 and 2 parallel: SP4, SP3, SP1.
     Parallel12,
+    /// None of these (joint 3 revolute): SP5.
+    General,
+}
+
+/// What axes 5 and 6 of an arm with three parallel axes 2, 3, 4 do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tail {
+    /// They intersect (the UR family): SP4 for q1, SP4 for q5.
+    Intersecting56,
+    /// They do not: SP6 for q1 and q5 together.
+    General,
+}
+
+/// Which end of the chain a 6R family is read from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    Forward,
+    /// The chain taken backwards (joint 6 first): `fk(q)⁻¹` is the product of the joint motions
+    /// in the reverse order, about the reversed axes, so the family's solver runs on the
+    /// reversed geometry and the pose's inverse. A spherical wrist at the base (axes 1, 2, 3
+    /// through one point), three parallel axes 3, 4, 5.
+    Reversed,
 }
 
 /// The closed-form families.
@@ -132,8 +154,12 @@ pub enum Family {
     Planar {
         prismatic: bool,
     },
-    SphericalWrist(Position),
-    ThreeParallel,
+    /// Six joints, three revolute axes through one point: 4, 5, 6 (forward) or 1, 2, 3
+    /// (reversed, where the [`Position`] describes joints 6, 5, 4).
+    SphericalWrist(Position, Order),
+    /// Six revolute joints, axes 2, 3, 4 parallel (forward) or 3, 4, 5 (reversed, where the
+    /// [`Tail`] describes axes 2 and 1).
+    ThreeParallel(Tail, Order),
     /// Three revolute axes through one point, on their own: orientation only.
     Wrist,
     /// R R P R: two parallel revolute axes, a prismatic boom normal to them and a roll about
@@ -148,19 +174,34 @@ impl Family {
             Family::Cartesian => "cartesian",
             Family::Planar { prismatic: false } => "planar",
             Family::Planar { prismatic: true } => "scara",
-            Family::SphericalWrist(Position::Intersecting12) => {
-                "spherical wrist, axes 1 and 2 intersect"
+            Family::SphericalWrist(pos, Order::Forward) => match pos {
+                Position::Intersecting12 => "spherical wrist, axes 1 and 2 intersect",
+                Position::Intersecting12Prismatic => {
+                    "spherical wrist, axes 1 and 2 intersect, joint 3 prismatic"
+                }
+                Position::Parallel23 => "spherical wrist, axes 2 and 3 parallel",
+                Position::Parallel12 => "spherical wrist, axes 1 and 2 parallel",
+                Position::General => "spherical wrist, axes 1, 2, 3 general",
+            },
+            Family::SphericalWrist(pos, Order::Reversed) => match pos {
+                Position::Intersecting12 => "spherical wrist at the base, axes 5 and 6 intersect",
+                Position::Intersecting12Prismatic => {
+                    "spherical wrist at the base, axes 5 and 6 intersect, joint 4 prismatic"
+                }
+                Position::Parallel23 => "spherical wrist at the base, axes 4 and 5 parallel",
+                Position::Parallel12 => "spherical wrist at the base, axes 5 and 6 parallel",
+                Position::General => "spherical wrist at the base, axes 4, 5, 6 general",
+            },
+            Family::ThreeParallel(Tail::Intersecting56, Order::Forward) => {
+                "three parallel axes (2, 3, 4), axes 5 and 6 intersect"
             }
-            Family::SphericalWrist(Position::Intersecting12Prismatic) => {
-                "spherical wrist, axes 1 and 2 intersect, joint 3 prismatic"
+            Family::ThreeParallel(Tail::General, Order::Forward) => "three parallel axes (2, 3, 4)",
+            Family::ThreeParallel(Tail::Intersecting56, Order::Reversed) => {
+                "three parallel axes (3, 4, 5), axes 1 and 2 intersect"
             }
-            Family::SphericalWrist(Position::Parallel23) => {
-                "spherical wrist, axes 2 and 3 parallel"
+            Family::ThreeParallel(Tail::General, Order::Reversed) => {
+                "three parallel axes (3, 4, 5)"
             }
-            Family::SphericalWrist(Position::Parallel12) => {
-                "spherical wrist, axes 1 and 2 parallel"
-            }
-            Family::ThreeParallel => "three parallel axes (2, 3, 4), axes 5 and 6 intersect",
             Family::Wrist => "spherical wrist",
             Family::Rrpr => "RRPR: parallel shoulder axes, boom normal to them, boom roll",
         }
@@ -168,7 +209,7 @@ impl Family {
 
     /// Fewer than six joints: solved on the directions the arm controls.
     pub fn reduced(self) -> bool {
-        !matches!(self, Family::SphericalWrist(_) | Family::ThreeParallel)
+        !matches!(self, Family::SphericalWrist(..) | Family::ThreeParallel(..))
     }
 }
 
@@ -199,6 +240,8 @@ pub struct Analytic {
     p: [Vec3; MAX_JOINTS],
     /// A unit vector normal to each axis (for SP1 on rotations).
     normal: [Vec3; MAX_JOINTS],
+    /// The joint limits, in the solver's order (reversed with the chain, see [`Order`]), for
+    /// the representatives of free joints.
     limits: [Option<(f64, f64)>; MAX_JOINTS],
     /// The limits widened by a rounding slack (a value at a limit is not a violation);
     /// infinite without limits.
@@ -207,7 +250,8 @@ pub struct Analytic {
     duplicate_tol: [f64; MAX_JOINTS],
     m: Transform,
     m_inv: Transform,
-    /// The wrist centre, or the intersection of axes 5 and 6 (three parallel axes).
+    /// The wrist centre, or (three parallel axes) the point of axis 6 nearest to axis 5: their
+    /// intersection when they meet.
     c: Vec3,
     /// The intersection of axes 1 and 2 (spherical wrist positions that use it).
     o12: Vec3,
@@ -236,13 +280,19 @@ fn intersection(pa: Vec3, ha: Vec3, pb: Vec3, hb: Vec3, tol: f64) -> Option<Vec3
         // Coincident lines have no single meeting point either.
         return None;
     }
-    let w = sub(pb, pa);
-    if dot(w, nn).abs() / s > tol {
+    if dot(sub(pb, pa), nn).abs() / s > tol {
         return None;
     }
+    Some(closest_point(pa, ha, pb, hb))
+}
+
+/// The point of line a nearest to line b (the lines not parallel).
+fn closest_point(pa: Vec3, ha: Vec3, pb: Vec3, hb: Vec3) -> Vec3 {
+    let nn = cross(ha, hb);
+    let w = sub(pb, pa);
     // pa + t ha closest to line b: t = ((w × hb) · nn) / |nn|².
-    let t = dot(cross(w, hb), nn) / (s * s);
-    Some(add(pa, scale(ha, t)))
+    let t = dot(cross(w, hb), nn) / dot(nn, nn);
+    add(pa, scale(ha, t))
 }
 
 fn distance_to_line(x: Vec3, p: Vec3, h: Vec3) -> f64 {
@@ -354,6 +404,23 @@ impl Partial {
         self.conditioned &= a.conditioned;
     }
 
+    /// A solution of the reversed chain (see [`Order`]) as one of the chain: joint `j` is
+    /// joint `5 − j`, the angles unchanged.
+    fn reversed(mut self) -> Partial {
+        self.q[..6].reverse();
+        let flip = |i: u8| 5 - i;
+        for f in self.free.iter_mut().flatten() {
+            *f = match *f {
+                Free::Joint(i) => Free::Joint(flip(i)),
+                Free::Sum(a, b) => Free::Sum(flip(b), flip(a)),
+                Free::Difference(a, b) => Free::Difference(flip(b), flip(a)),
+                // Bit i to bit 5 − i.
+                Free::Coupled(mask) => Free::Coupled(mask.reverse_bits() >> 2),
+            };
+        }
+        self
+    }
+
     fn with_free(mut self, f: Free) -> Partial {
         if self.free[0].is_none() {
             self.free[0] = Some(f);
@@ -432,8 +499,11 @@ impl Analytic {
                 s.duplicate_tol[i] = DUPLICATE_TOL * s.length;
             }
         }
-        s.family = s.classify().map_err(none)?;
-        if s.family == Family::ThreeParallel {
+        s.family = match s.classify() {
+            Ok(family) => family,
+            Err(why) => s.classify_reversed().ok_or(why).map_err(none)?,
+        };
+        if let Family::ThreeParallel(..) = s.family {
             let (h, p) = (s.h, s.p);
             s.sp4_q5 = Sp4::new(h[1], h[4], h[5]);
             s.sp3_q3 = s.elbow(1, 2, p[3]);
@@ -511,7 +581,9 @@ impl Analytic {
             if let Some(c) = intersection(p[3], h[3], p[4], h[4], tol) {
                 if distance_to_line(c, p[5], h[5]) <= tol {
                     self.c = c;
-                    return self.spherical_position(tol).map(Family::SphericalWrist);
+                    return self
+                        .spherical_position(tol)
+                        .map(|pos| Family::SphericalWrist(pos, Order::Forward));
                 }
             }
         }
@@ -522,20 +594,53 @@ impl Analytic {
             && !parallel(h[1], h[4])
             && !parallel(h[4], h[5])
         {
-            if let Some(c) = intersection(p[4], h[4], p[5], h[5], tol) {
-                self.c = c;
-                return Ok(Family::ThreeParallel);
-            }
-            return Err(
-                "axes 2, 3, 4 are parallel but axes 5 and 6 do not intersect \
-                        (the general case needs subproblem 6, not implemented)"
-                    .into(),
-            );
+            let (c, tail) = match intersection(p[4], h[4], p[5], h[5], tol) {
+                Some(c) => (c, Tail::Intersecting56),
+                None => (closest_point(p[5], h[5], p[4], h[4]), Tail::General),
+            };
+            self.c = c;
+            return Ok(Family::ThreeParallel(tail, Order::Forward));
         }
         Err(
-            "neither a spherical wrist (axes 4, 5, 6 through one point) nor three parallel \
-             axes 2, 3, 4 with axes 5, 6 intersecting"
+            "neither a spherical wrist (axes 4, 5, 6 or 1, 2, 3 through one point) nor three \
+             parallel axes (2, 3, 4 or 3, 4, 5; not parallel to the axes next to them)"
                 .into(),
+        )
+    }
+
+    /// A 6R arm in none of the forward families, read from its last joint: joint `j` of the
+    /// reversed chain is joint `5 − j` with its axis negated (`fk(q)⁻¹ = e6(−q6) ⋯ e1(−q1)`,
+    /// and a rotation by −q about h is one by q about −h). Its spherical-wrist or
+    /// three-parallel family, or `None` (the forward geometry kept).
+    fn classify_reversed(&mut self) -> Option<Family> {
+        if self.n != 6 || !self.revolute[..6].iter().all(|&r| r) {
+            return None;
+        }
+        let forward = (self.h, self.p, self.normal, self.limits);
+        for j in 0..6 {
+            self.h[j] = scale(forward.0[5 - j], -1.0);
+            self.p[j] = forward.1[5 - j];
+            self.normal[j] = forward.2[5 - j];
+            self.limits[j] = forward.3[5 - j];
+        }
+        match self.classify() {
+            Ok(Family::SphericalWrist(pos, _)) => {
+                Some(Family::SphericalWrist(pos, Order::Reversed))
+            }
+            Ok(Family::ThreeParallel(tail, _)) => {
+                Some(Family::ThreeParallel(tail, Order::Reversed))
+            }
+            _ => {
+                (self.h, self.p, self.normal, self.limits) = forward;
+                None
+            }
+        }
+    }
+
+    fn reversed(&self) -> bool {
+        matches!(
+            self.family,
+            Family::SphericalWrist(_, Order::Reversed) | Family::ThreeParallel(_, Order::Reversed)
         )
     }
 
@@ -558,10 +663,12 @@ impl Analytic {
         if self.revolute[2] && parallel(h[0], h[1]) && !parallel(h[1], h[2]) {
             return Ok(Position::Parallel12);
         }
+        if self.revolute[2] && !parallel(h[0], h[1]) && !parallel(h[1], h[2]) {
+            return Ok(Position::General);
+        }
         Err(
-            "spherical wrist, but the first three axes have neither axes 1, 2 intersecting \
-             nor two consecutive parallel axes (the general case needs subproblem 5, not \
-             implemented)"
+            "spherical wrist, but joint 3 is prismatic without axes 1, 2 intersecting, or \
+             axes 1, 2, 3 are all parallel"
                 .into(),
         )
     }
@@ -575,7 +682,7 @@ impl Analytic {
         match self.family {
             Family::Cartesian => 1,
             Family::Planar { .. } | Family::Rrpr | Family::Wrist => 2,
-            Family::SphericalWrist(_) | Family::ThreeParallel => 8,
+            Family::SphericalWrist(..) | Family::ThreeParallel(..) => 8,
         }
     }
 
@@ -603,7 +710,10 @@ impl Analytic {
     pub fn solve(&self, t: &Transform, opts: Options, out: &mut Solutions) {
         out.count = 0;
         out.off_task = false;
-        let g = t.compose(&self.m_inv);
+        let mut g = t.compose(&self.m_inv);
+        if self.reversed() {
+            g = g.inverse();
+        }
         let mut acc = Acc {
             s: self,
             opts,
@@ -628,8 +738,8 @@ impl Analytic {
                 acc.best_off = f64::INFINITY;
                 self.rrpr(&g, &mut acc);
             }
-            Family::SphericalWrist(pos) => self.spherical(&g, pos, &mut acc),
-            Family::ThreeParallel => self.three_parallel(&g, &mut acc),
+            Family::SphericalWrist(pos, _) => self.spherical(&g, pos, &mut acc),
+            Family::ThreeParallel(tail, _) => self.three_parallel(&g, tail, &mut acc),
         }
         // Off the task when no solution reproduces the other directions.
         let best_off = acc.best_off;
@@ -859,6 +969,7 @@ impl Analytic {
                 let place = |q1: f64| (c, add(mat_t_vec(&rot(h[0], q1), sub(y, p[0])), p[0]));
                 count = self.then_two_parallel(&s1, 0, (1, 2), place, opts, &mut first);
             }
+            Position::General => count = self.general_position(y, opts, &mut first),
             Position::Parallel12 => {
                 // h1 · y = h1 · (e3 c): SP4 for q3.
                 let s3 = sp4(h[0], h[2], sub(c, p[2]), dot(h[0], sub(y, p[2])));
@@ -873,6 +984,58 @@ impl Analytic {
             }
             self.wrist(&mat_t_mul(&r, &g.r), 3, *part, acc);
         }
+    }
+
+    /// The first three joints of a spherical-wrist arm without special axes: `e1 e2 e3 c = y`
+    /// as `p1 − p2 + R(−h1, q1)(y − p1) = R2 (p3 − p2 + R3 (c − p3))`, SP5. With the wrist centre
+    /// on axis 1 (a shoulder singularity) q1 is free: its representative, then q3 from
+    /// `‖p3 − p2 + R3 (c − p3)‖ = ‖e1⁻¹ y − p2‖` (SP3) and q2 from SP1.
+    fn general_position(&self, y: Vec3, opts: Options, first: &mut [Partial; 4]) -> usize {
+        let (h, p, c) = (self.h, self.p, self.c);
+        let minus_h1 = scale(h[0], -1.0);
+        let (p12, y1) = (sub(p[0], p[1]), sub(y, p[0]));
+        let (p23, c3) = (sub(p[2], p[1]), sub(c, p[2]));
+        let mut count = 0;
+        match sp5(p12, minus_h1, y1, [0.0; 3], h[1], p23, h[2], c3) {
+            Ok(s) => {
+                for i in 0..s.count {
+                    let mut part = Partial::new();
+                    part.exact = s.exact[i];
+                    let [q1, q2, q3] = s.theta[i];
+                    part.q[0] = q1;
+                    part.q[2] = q3;
+                    part.q[1] = if s.free[i] {
+                        part = part.with_free(Free::Joint(1));
+                        self.rep(1, opts)
+                    } else {
+                        q2
+                    };
+                    first[count] = part;
+                    count += 1;
+                }
+            }
+            Err(_) if distance_to_line(y, p[0], h[0]) <= INTERSECT_TOL * self.length => {
+                let part = Partial::new().with_free(Free::Joint(0));
+                let q1 = self.rep(0, opts);
+                let v = add(p12, rotate(minus_h1, q1, y1));
+                let s3 = sp3(h[2], c3, scale(p23, -1.0), norm(v));
+                for j in 0..s3.count {
+                    let mut s = part;
+                    let q3 = self.pick(&s3, j, 2, opts, &mut s);
+                    let s2 = sp1(h[1], add(p23, rotate(h[2], q3, c3)), v);
+                    s.take(s2);
+                    s.q[0] = q1;
+                    s.q[1] = s2.theta;
+                    s.q[2] = q3;
+                    first[count] = s;
+                    count += 1;
+                }
+            }
+            // Degenerate otherwise only on special arms (axes 1, 2, 3 all parallel are not in
+            // this family): nothing to return.
+            Err(_) => {}
+        }
+        count
     }
 
     /// `R(h4, q4) R(h5, q5) R(h6, q6) = rd`: SP4 for q5, SP1 for q4, then SP1 for q6 from
@@ -940,76 +1103,121 @@ impl Analytic {
         }
     }
 
-    fn three_parallel(&self, g: &Transform, acc: &mut Acc<'_, '_>) {
+    fn three_parallel(&self, g: &Transform, tail: Tail, acc: &mut Acc<'_, '_>) {
         let opts = acc.opts;
         let (h, p, c) = (self.h, self.p, self.c);
         let y = apply(g, c);
-        let s3 = dot(h[2], h[1]).signum();
-        let s4 = dot(h[3], h[1]).signum();
-        // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that component.
-        let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
-        for j in 0..s1.count {
-            // Every subproblem below passes through `pick` or `take`: conditioning is tracked.
-            let mut part = Partial {
-                conditioned: true,
-                ..Partial::new()
-            };
-            let q1 = self.pick(&s1, j, 0, opts, &mut part);
-            part.q[0] = q1;
-            let r1 = rot(h[0], q1);
-            let r1h2 = mat_vec(&r1, h[1]);
-            let r1g = mat_t_mul(&r1, &g.r);
-            // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
-            let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&r1g, h[5])));
-            let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
-            let r1h2_g = mat_t_vec(&g.r, r1h2);
-            for j5 in 0..s5.count {
-                let mut s = part;
-                let q5 = self.pick(&s5, j5, 4, opts, &mut s);
-                // R5ᵀ = R(h5, −q5), applied twice below.
-                let r5t = rot(h[4], -q5);
-                // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
-                let s6 = sp1(h[5], mat_vec(&r5t, h[1]), r1h2_g);
-                s.take(s6);
-                s.q[4] = q5;
-                if s6.free {
-                    // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
-                    // representative fixes q4 inside the motion's reachable range (an arbitrary
-                    // q6 or q4 could put the wrist centre out of the reach of joints 2, 3):
-                    // e2 e3 (e4 c) = e1⁻¹ y, then q6 from what the orientation leaves.
-                    s = s.with_free(Free::Coupled(0b10_1110));
-                    s.q[3] = self.coupled_q4(c, z1);
-                    let x = add(rotate(h[3], s.q[3], sub(c, p[3])), p[3]);
-                    let elbow = self.elbow(1, 2, x);
-                    let (mut two, k) = self.two_parallel((1, 2), x, z1, &elbow, opts, s);
-                    for t in two.iter_mut().take(k) {
-                        let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
-                        // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
-                        let v = self.normal[5];
-                        let w = rotate(h[4], -q5, rotate(h[1], -theta, mat_vec(&r1g, v)));
-                        let s6 = sp1(h[5], v, w);
-                        t.take(s6);
-                        t.q[5] = s6.theta;
-                        acc.push(*t);
+        match tail {
+            Tail::Intersecting56 => {
+                // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that
+                // component.
+                let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
+                for j in 0..s1.count {
+                    // Every subproblem below passes through `pick` or `take`: conditioning is
+                    // tracked.
+                    let mut part = Partial {
+                        conditioned: true,
+                        ..Partial::new()
+                    };
+                    let q1 = self.pick(&s1, j, 0, opts, &mut part);
+                    part.q[0] = q1;
+                    let r1g = mat_t_mul(&rot(h[0], q1), &g.r);
+                    // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
+                    let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&r1g, h[5])));
+                    for j5 in 0..s5.count {
+                        let mut s = part;
+                        s.q[4] = self.pick(&s5, j5, 4, opts, &mut s);
+                        // c is on axis 5: e5 keeps it.
+                        self.three_parallel_rest(g, y, c, s, acc);
                     }
-                    continue;
-                }
-                let q6 = -s6.theta;
-                // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
-                let v = self.normal[1];
-                let w = mat_vec(&r1g, rotate(h[5], -q6, mat_vec(&r5t, v)));
-                let st = sp1(h[1], v, w);
-                s.take(st);
-                let theta = st.theta;
-                // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
-                let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
-                s.q[5] = q6;
-                let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, s);
-                for t in two.iter_mut().take(k) {
-                    t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
-                    acc.push(*t);
                 }
             }
+            Tail::General => {
+                // h2ᵀ(e1⁻¹ y) = h2ᵀ(e5 c) (as above, c now on axis 6 only) and
+                // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP6 for q1, q5. Degenerate only when both
+                // y − p1 and R_G h6 lie along h1 (q1 free): no solution is returned then.
+                let minus_h2 = scale(h[1], -1.0);
+                let Ok(pairs) = sp6(
+                    [sub(y, p[0]), minus_h2, mat_vec(&g.r, h[5]), minus_h2],
+                    [h[0], h[4], h[0], h[4]],
+                    [h[1], sub(c, p[4]), h[1], h[5]],
+                    [dot(h[1], sub(p[4], p[0])), 0.0],
+                ) else {
+                    return;
+                };
+                for (&(q1, q5), &exact) in pairs.theta.iter().zip(&pairs.exact).take(pairs.count) {
+                    let mut s = Partial::new();
+                    s.exact = exact;
+                    s.q[0] = q1;
+                    s.q[4] = q5;
+                    let x5 = add(rotate(h[4], q5, sub(c, p[4])), p[4]);
+                    self.three_parallel_rest(g, y, x5, s, acc);
+                }
+            }
+        }
+    }
+
+    /// Three parallel axes, q1 and q5 in `s`: `x5 = e5 c` is where joints 2, 3, 4 must put
+    /// the point `c` of axis 6 (`y = G c`). q6 from SP1, the summed angle of the parallel axes
+    /// from SP1, q2, q3 from SP3, SP1.
+    fn three_parallel_rest(
+        &self,
+        g: &Transform,
+        y: Vec3,
+        x5: Vec3,
+        mut s: Partial,
+        acc: &mut Acc<'_, '_>,
+    ) {
+        let opts = acc.opts;
+        let (h, p) = (self.h, self.p);
+        let s3 = dot(h[2], h[1]).signum();
+        let s4 = dot(h[3], h[1]).signum();
+        let (q1, q5) = (s.q[0], s.q[4]);
+        let r1 = rot(h[0], q1);
+        let r1g = mat_t_mul(&r1, &g.r);
+        let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
+        let r1h2_g = mat_t_vec(&g.r, mat_vec(&r1, h[1]));
+        // R5ᵀ = R(h5, −q5), applied twice below.
+        let r5t = rot(h[4], -q5);
+        // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.
+        let s6 = sp1(h[5], mat_vec(&r5t, h[1]), r1h2_g);
+        s.take(s6);
+        if s6.free {
+            // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
+            // representative fixes q4 inside the motion's reachable range (an arbitrary q6 or
+            // q4 could put the point out of the reach of joints 2, 3): e2 e3 (e4 x5) = e1⁻¹ y,
+            // then q6 from what the orientation leaves.
+            s = s.with_free(Free::Coupled(0b10_1110));
+            s.q[3] = self.coupled_q4(x5, z1);
+            let x = add(rotate(h[3], s.q[3], sub(x5, p[3])), p[3]);
+            let elbow = self.elbow(1, 2, x);
+            let (mut two, k) = self.two_parallel((1, 2), x, z1, &elbow, opts, s);
+            for t in two.iter_mut().take(k) {
+                let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
+                // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
+                let v = self.normal[5];
+                let w = rotate(h[4], -q5, rotate(h[1], -theta, mat_vec(&r1g, v)));
+                let s6 = sp1(h[5], v, w);
+                t.take(s6);
+                t.q[5] = s6.theta;
+                acc.push(*t);
+            }
+            return;
+        }
+        let q6 = -s6.theta;
+        // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ, θ = q2 ± q3 ± q4: applied to a normal of h2.
+        let v = self.normal[1];
+        let w = mat_vec(&r1g, rotate(h[5], -q6, mat_vec(&r5t, v)));
+        let st = sp1(h[1], v, w);
+        s.take(st);
+        let theta = st.theta;
+        // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(x5 − p4).
+        let z = sub(z1, rotate(h[1], theta, sub(x5, p[3])));
+        s.q[5] = q6;
+        let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, s);
+        for t in two.iter_mut().take(k) {
+            t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
+            acc.push(*t);
         }
     }
 
@@ -1158,6 +1366,9 @@ impl Acc<'_, '_> {
     /// Adds a solution; a reduced arm's is exact (and on the task) by its pose residual.
     fn push(&mut self, mut part: Partial) {
         let s = self.s;
+        if s.reversed() {
+            part = part.reversed();
+        }
         if s.family.reduced() {
             let (task, off) = s.residual(self.target, &part.q[..s.n]);
             part.exact = task <= RESIDUAL_TOL;
