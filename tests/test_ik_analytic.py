@@ -5,6 +5,9 @@
   family (spherical wrist with axes 1, 2 intersecting or axes 2, 3 parallel; UR-like with three
   parallel axes): from random configurations, ``ik_all(fk(q))`` contains ``q`` (modulo 2π) and
   every solution reproduces the pose on the arm's task directions to 1e-10.
+* Random arms of the families of subproblems 5 and 6 (spherical wrist after general axes or at
+  the base, three parallel axes 2, 3, 4 or 3, 4, 5 with the other axes general): the same round
+  trip; arms perturbed off the geometry and generic 6R arms are not given a family.
 * EAIK (``eaik``, a C++ IK-Geo implementation) as oracle on the 6R arms: the same number of
   solutions, and the same set.
 * Singular poses (aligned wrist, UR wrist parallel to the shoulder axes), poses out of reach
@@ -106,13 +109,24 @@ def eaik_robot(robot: rk.Robot) -> tuple[HPRobot, np.ndarray]:
     return HPRobot(axes, P), M[:3, :3]
 
 
+def eaik_solutions(er: HPRobot, Te: np.ndarray) -> np.ndarray:
+    """EAIK's distinct solutions that reproduce the pose (by its own forward kinematics, to
+    1e-9): EAIK 1.2.2 flags every solution of its SP5 family as least squares, exact or not."""
+    sol = er.IK(Te)
+    out: list[np.ndarray] = []
+    for q in np.asarray(sol.Q).reshape(-1, 6):
+        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-9
+        if exact and (not out or angle_dist(np.array(out), q, "RRRRRR").min() > 1e-6):
+            out.append(q)
+    return np.array(out).reshape(-1, 6)
+
+
 def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
     er, RM = eaik_robot(robot)
     T = robot.fk(q)
     Te = T.copy()
     Te[:3, :3] = T[:3, :3] @ RM.T
-    sol = er.IK(Te)
-    theirs = np.asarray(sol.Q)[~np.asarray(sol.is_LS, dtype=bool)] if sol.num_solutions() else []
+    theirs = eaik_solutions(er, Te)
     ours = robot.ik_all(T, limits=False)
     assert len(ours) == len(theirs), (q, ours, theirs)
     for s in theirs:
@@ -183,6 +197,114 @@ def test_random_arms_with_base_and_tool(family):
     for q in robot.random_q(10, rng=1):
         check_round_trip(robot, q)
         compare_with_eaik(robot, q)
+
+
+# ------------------------------------------------- the families of subproblems 5 and 6
+
+#: per family: the DH rows (d, a, α) as functions of the random sources `u` (any sign, up to
+#: the scale), `n` (a nonzero length: 0.3 to 1 times the scale, either sign) and `alpha` (a
+#: twist away from 0 and ±π), and the family robokin must detect.
+SP56 = {
+    "spherical, general axes 1, 2, 3": "spherical wrist, axes 1, 2, 3 general",
+    "spherical at the base": "spherical wrist at the base, axes 4, 5, 6 general",
+    "spherical at the base, 5 ∩ 6": "spherical wrist at the base, axes 5 and 6 intersect",
+    "parallel 2, 3, 4": "three parallel axes (2, 3, 4)",
+    "parallel 3, 4, 5": "three parallel axes (3, 4, 5)",
+    "parallel 3, 4, 5, 1 ∩ 2": "three parallel axes (3, 4, 5), axes 1 and 2 intersect",
+}
+
+
+def sp56_rows(rng: np.random.Generator, family: str) -> list[tuple[float, float, float]]:
+    """Random DH rows (d, a, α) of a 6R arm whose geometry is exactly the family's: a spherical
+    wrist is a = d = 0 where the axes must meet, parallel axes are α = 0; every other length
+    and twist is kept away from the values that would add an intersection or a parallel."""
+
+    def alpha():
+        return rng.choice([1, -1]) * rng.uniform(0.3, PI - 0.3)
+
+    def u(scale):
+        return scale * rng.uniform(-1, 1)
+
+    def n(scale):
+        return scale * rng.choice([1, -1]) * rng.uniform(0.3, 1.0)
+
+    if family == "spherical, general axes 1, 2, 3":
+        rows = [(u(0.5), n(0.3), alpha()), (u(0.3), n(0.6), alpha()), (u(0.2), n(0.5), alpha())]
+        return [*rows, (u(0.4), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), u(0.1), u(PI))]
+    if family.startswith("spherical at the base"):
+        a5 = 0.0 if family.endswith("5 ∩ 6") else n(0.2)
+        rows = [(u(0.5), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), n(0.5), alpha())]
+        return [*rows, (u(0.4), n(0.3), alpha()), (u(0.2), a5, alpha()), (u(0.2), u(0.1), u(PI))]
+    first = 1 if family == "parallel 2, 3, 4" else 2
+    a1 = 0.0 if family.endswith("1 ∩ 2") else n(0.2)
+    rows = [(u(0.3), a1, alpha())]
+    for i in range(1, 6):
+        parallel = i in (first, first + 1)
+        rows.append((u(0.2), n(0.6) if parallel else n(0.2), 0.0 if parallel else alpha()))
+    return rows
+
+
+def dh_arm(rng: np.random.Generator, rows: list[tuple[float, float, float]]) -> rk.Robot:
+    links = [rk.Revolute(d=d, a=a, alpha=al, offset=rng.uniform(-PI, PI)) for d, a, al in rows]
+    return rk.Robot.from_dh(links)
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+@settings(max_examples=25, deadline=None)
+@given(seed=SEEDS)
+def test_random_arms_of_the_subproblem_5_and_6_families(family, seed):
+    rng = np.random.default_rng(seed)
+    robot = dh_arm(rng, sp56_rows(rng, family))
+    assert robot.ik_family() == SP56[family]
+    q = robot.random_q(rng=rng)
+    check_round_trip(robot, q)
+    compare_with_eaik(robot, q)
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+def test_subproblem_5_and_6_families_with_base_and_tool(family):
+    rng = np.random.default_rng(11)
+    arm = dh_arm(rng, sp56_rows(rng, family))
+    c, s = math.cos(0.4), math.sin(0.4)
+    base = np.array([[c, 0, s, 0.1], [0, 1, 0, -0.3], [-s, 0, c, 0.2], [0, 0, 0, 1.0]])
+    tool = np.array([[1, 0, 0, 0.05], [0, c, -s, 0.0], [0, s, c, 0.12], [0, 0, 0, 1.0]])
+    robot = rk.Robot.from_dh(arm.links, base=base, tool=tool)
+    for q in robot.random_q(5, rng=2):
+        check_round_trip(robot, q)
+        compare_with_eaik(robot, q)
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+@settings(max_examples=10, deadline=None)
+@given(seed=SEEDS)
+def test_perturbed_family_arms_are_not_misdetected(family, seed):
+    """Off the geometry by 1e-6 (a twist of a parallel pair, an offset where axes meet), the
+    arm is in no family, or (a parallel pair perturbed that another family does not need) in
+    one whose geometry it still has; it then solves the poses exactly."""
+    rng = np.random.default_rng(seed)
+    rows = sp56_rows(rng, family)
+    # The zero a or α of the geometry (the first one the family has) moved off by 1e-6.
+    i, k = next((i, k) for i, row in enumerate(rows) for k in (1, 2) if row[k] == 0.0)
+    rows[i] = tuple(x + 1e-6 if j == k else x for j, x in enumerate(rows[i]))
+    robot = dh_arm(rng, rows)
+    try:
+        name = robot.ik_family()
+    except rk.ModelError as e:
+        assert "robot.ik" in str(e)
+        return
+    assert name != SP56[family]
+    check_round_trip(robot, robot.random_q(rng=rng))
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=SEEDS)
+def test_generic_6r_arms_have_no_family(seed):
+    rng = np.random.default_rng(seed)
+    rows = [
+        (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.3, 2.8)) for _ in range(6)
+    ]
+    with pytest.raises(rk.ModelError, match=r"robot\.ik"):
+        dh_arm(rng, rows).ik_family()
 
 
 # ------------------------------------------------------------------------ singular poses
