@@ -339,6 +339,53 @@ def test_ur_wrist_parallel_to_shoulder_axes_is_coupled():
     assert any(abs(s[4]) < 1e-9 for s in res.q)
 
 
+def test_base_wrist_aligned_fixes_only_q1_plus_q3():
+    # A spherical wrist at the base (a1 = a2 = d2 = 0) with α2 = −α1: q2 = 0 aligns axes 1, 3.
+    links = [
+        rk.Revolute(d=0.4, alpha=1.1),
+        rk.Revolute(alpha=-1.1),
+        rk.Revolute(d=0.1, a=0.35, alpha=0.8),
+        rk.Revolute(d=0.2, a=0.3, alpha=-1.3),
+        rk.Revolute(d=0.1, a=0.15, alpha=1.0),
+        rk.Revolute(d=0.1, a=0.05, alpha=0.3),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "spherical wrist at the base, axes 4, 5, 6 general"
+    q = np.array([0.3, 0.0, -0.8, 0.7, 0.4, -0.2])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    aligned = [i for i in range(len(res)) if abs(res.q[i, 1]) < 1e-9]
+    assert aligned and res.exact.all()
+    for i in aligned:
+        assert rk.FreeMotion("sum", (0, 2)) in res.free[i]
+        assert angle_dist(res.q[i, 0] + res.q[i, 2], q[0] + q[2], "R") < 1e-9
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL
+
+
+def test_axis_1_parallel_to_axes_3_4_5_is_coupled():
+    # Axes 3, 4, 5 parallel (α3 = α4 = 0) and α2 = −α1: q2 = 0 puts axis 1 parallel to them.
+    links = [
+        rk.Revolute(d=0.3, a=0.1, alpha=1.2),
+        rk.Revolute(d=0.1, a=0.2, alpha=-1.2),
+        rk.Revolute(d=0.05, a=0.4),
+        rk.Revolute(d=-0.1, a=0.35),
+        rk.Revolute(d=0.1, a=0.1, alpha=0.9),
+        rk.Revolute(d=0.1, a=0.05, alpha=0.4),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "three parallel axes (3, 4, 5)"
+    q = np.array([0.4, 0.0, 1.0, -0.6, 0.3, 0.7])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    coupled = [i for i in range(len(res)) if abs(res.q[i, 1]) < 1e-9]
+    assert coupled and res.exact.all()
+    for i in coupled:
+        assert rk.FreeMotion("coupled", (0, 2, 3, 4)) in res.free[i]
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL
+
+
 def test_shoulder_singularity_frees_q1():
     # Without shoulder and elbow offsets the wrist centre can reach axis 1: q2 = π/2 puts the
     # upper arm straight up and q3 = −π/2 the forearm along it (a2 = d4).

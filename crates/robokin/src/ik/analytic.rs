@@ -1149,7 +1149,16 @@ impl Analytic {
                     let mut s = Partial::new();
                     s.exact = exact;
                     s.q[0] = q1;
-                    s.q[4] = q5;
+                    // At the self-motion (R5 h6 = ±h2) the roots of SP6 are double and keep only
+                    // half their digits: q5 within COUPLED_SNAP of it is put on it, so that the
+                    // motion is found and flagged (refinement then fixes q1).
+                    let w = rotate(h[4], q5, h[5]);
+                    s.q[4] = if norm(cross(w, h[1])) <= COUPLED_SNAP {
+                        sp4(h[1], h[4], h[5], dot(w, h[1]).signum()).theta[0]
+                    } else {
+                        q5
+                    };
+                    let q5 = s.q[4];
                     let x5 = add(rotate(h[4], q5, sub(c, p[4])), p[4]);
                     self.three_parallel_rest(g, y, x5, s, acc);
                 }
@@ -1343,6 +1352,11 @@ impl Analytic {
         }
     }
 }
+
+/// Three parallel axes without intersecting axes 5, 6: a q5 that leaves axis 6 within this
+/// angle of the parallel axes is taken as the singular configuration (SP6's double root there
+/// is only good to about the square root of the rounding).
+const COUPLED_SNAP: f64 = 1e-7;
 
 /// Newton steps of [`Analytic::refine`] at most.
 const REFINE_STEPS: usize = 6;

@@ -434,7 +434,7 @@ pub fn trig_terms(h: Vec3, k: Vec3, p: Vec3) -> [f64; 3] {
 
 /// A pair of complex roots whose discriminant is at most this fraction of its terms is the
 /// double real root of a tangency, split by rounding.
-const NEAR_REAL: f64 = 1e-10;
+const NEAR_REAL: f64 = 1e-8;
 
 /// Newton steps that polish a root at most (each kept only if it lowers the residual).
 const POLISH_STEPS: usize = 4;
