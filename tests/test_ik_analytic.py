@@ -408,6 +408,38 @@ def test_shoulder_singularity_frees_q1():
     assert "q1 free" in str(res)
 
 
+def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
+    # Spherical wrist after general axes 1, 2, 3 (SP5); the wrist centre (frame 4's origin) is
+    # put on axis 1 by Newton steps on (q2, q3), finite differences.
+    links = [
+        rk.Revolute(d=0.3, a=0.1, alpha=1.3),
+        rk.Revolute(d=0.05, a=0.4, alpha=0.4),
+        rk.Revolute(d=0.02, a=0.05, alpha=1.1),
+        rk.Revolute(d=0.35, alpha=-1.4),
+        rk.Revolute(alpha=1.2),
+        rk.Revolute(d=0.1),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "spherical wrist, axes 1, 2, 3 general"
+    q = np.array([0.4, 2.75, -0.68, 0.5, -0.7, 0.3])
+
+    def off_axis(x: np.ndarray) -> np.ndarray:
+        return robot.fk_all(np.r_[q[0], x, q[3:]])[4, :2, 3]
+
+    x = q[1:3]
+    for _ in range(8):
+        jac = np.column_stack([(off_axis(x + 1e-7 * e) - off_axis(x)) / 1e-7 for e in np.eye(2)])
+        x = x - np.linalg.solve(jac, off_axis(x))
+    q[1:3] = x
+    assert np.abs(off_axis(x)).max() < 1e-15
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and res.exact.all()
+    for s, free in zip(res.q, res.free, strict=True):
+        assert rk.FreeMotion("joint", (0,)) in free and s[0] == 0.0
+        assert task_error(robot, T, s) < TOL
+
+
 def test_stretched_elbow_merges_the_two_branches():
     robot = rk.models.load("planar_2r")
     T = robot.fk([0.7, 0.0])

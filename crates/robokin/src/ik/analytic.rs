@@ -16,10 +16,16 @@
 //! - **Spherical wrist** (six joints, the last three revolute axes through one point `c`): `G c`
 //!   depends on the first three joints only; these come from SP3 + SP2 (axes 1, 2 intersect),
 //!   a line–sphere intersection + SP2 (joint 3 prismatic), SP4 + SP3 + SP1 (axes 2, 3 or axes
-//!   1, 2 parallel); the wrist from SP4 (q5) and SP1 (q4, q6). Up to 8 solutions.
-//! - **Three parallel axes** (six revolute joints, axes 2, 3, 4 parallel, axes 5, 6
-//!   intersecting, the UR family): q1 and q5 from SP4 each (the components along the parallel
-//!   axes are invariant), q6 and the summed angle from SP1, q2, q3 from SP3, SP1. Up to 8.
+//!   1, 2 parallel), SP5 (none of these); the wrist from SP4 (q5) and SP1 (q4, q6). Up to 8
+//!   solutions.
+//! - **Three parallel axes** (six revolute joints, axes 2, 3, 4 parallel): with axes 5, 6
+//!   intersecting (the UR family) q1 and q5 from SP4 each (the components along the parallel
+//!   axes are invariant), else both from SP6; q6 and the summed angle from SP1, q2, q3 from
+//!   SP3, SP1. Up to 8.
+//! - **Reversed** ([`Order::Reversed`]): a 6R arm in neither family read from its first joint
+//!   is read from its last (`fk(q)⁻¹` is the product of the joint motions in reverse order about
+//!   the negated axes): a spherical wrist at the base (axes 1, 2, 3 through one point), three
+//!   parallel axes 3, 4, 5.
 //!
 //! Arms with fewer than six joints are solved on the directions they control (planar 2R: the
 //! position in the plane); [`Solutions::off_task`] says when `T` differs from every solution's
