@@ -1,10 +1,13 @@
-"""Side-by-side benchmark of robokin's analytic inverse kinematics against EAIK and ik-geo, UR5.
+"""Side-by-side benchmark of robokin's analytic inverse kinematics against EAIK and ik-geo, UR5,
+and against EAIK on one arm of each family solved by subproblems 5 and 6.
 
 Times ``robot.ik_all`` per call (one pose) and over a batch of poses, next to EAIK (C++, IK-Geo
 subproblems; ``IK`` and ``IK_batched``) and ik-geo (Rust, the IK-Geo authors'; one pose per
 call), prints the tables of bench/bench.py with ratios to robokin, then the accuracy of each
 solver on the same poses (solutions per pose, worst pose error of a solution) and checks the
-goal: ``ik_all`` at most half of EAIK's time per pose.
+goal: ``ik_all`` at most half of EAIK's time per pose. Then, per SP5/SP6 family (an arm with
+fixed DH rows), the same per call and batched against EAIK, after checking that both find the
+same solutions.
 
     python bench/bench_ik_analytic.py            # full run, about a minute
     python bench/bench_ik_analytic.py --quick    # fewer, shorter repeats, smaller batch
@@ -38,6 +41,45 @@ from eaik.IK_HP import HPRobot
 import robokin as rk
 
 BATCH = {"full": 10_000, "quick": 2_000}
+FAMILY_BATCH = {"full": 2_000, "quick": 500}
+#: poses on which robokin's and EAIK's solution sets are compared per family
+FAMILY_CHECK = 200
+#: one arm per family of subproblems 5 and 6: standard DH rows (d, a, α), all offsets 0.3
+FAMILY_ARMS = {
+    "spherical wrist, axes 1, 2, 3 general": [
+        (0.35, 0.12, 1.3),
+        (0.05, 0.45, 0.4),
+        (0.03, 0.06, 1.1),
+        (0.4, 0.0, -1.4),
+        (0.0, 0.0, 1.2),
+        (0.1, 0.0, 0.0),
+    ],
+    "spherical wrist at the base, axes 4, 5, 6 general": [
+        (0.35, 0.0, 1.3),
+        (0.0, 0.0, -1.1),
+        (0.05, 0.4, 0.6),
+        (0.1, 0.35, -1.2),
+        (0.08, 0.12, 1.4),
+        (0.1, 0.03, 0.0),
+    ],
+    "three parallel axes (2, 3, 4)": [
+        (0.09, 0.05, 1.57),
+        (0.0, -0.42, 0.0),
+        (0.0, -0.39, 0.0),
+        (0.11, 0.04, 1.57),
+        (0.09, 0.06, -1.57),
+        (0.08, 0.0, 0.0),
+    ],
+    "three parallel axes (3, 4, 5)": [
+        (0.3, 0.1, 1.2),
+        (0.1, 0.2, -0.9),
+        (0.05, 0.4, 0.0),
+        (-0.1, 0.35, 0.0),
+        (0.1, 0.1, 0.9),
+        (0.1, 0.05, 0.4),
+    ],
+}
+
 CHECK_POSES = 1_000
 #: the peers' models must agree with robokin's fk to this before anything is timed
 TOLERANCE = 1e-12
@@ -57,18 +99,13 @@ class Peers:
     @classmethod
     def load(cls) -> Peers:
         robot = rk.models.load("ur5")
-        frames = robot.fk_all(np.zeros(6))
-        axes, points = frames[:-1, :3, 2], frames[:-1, :3, 3]
-        m = robot.fk(np.zeros(6))
-        offsets = np.vstack([points[0], np.diff(points, axis=0), m[:3, 3] - points[-1]])
+        axes, offsets, r0 = hp(robot)
         ikgeo = ik_geo.Robot.three_parallel_two_intersecting(axes.tolist(), offsets.tolist())
-        return cls(robot, HPRobot(axes, offsets), ikgeo, m[:3, :3])
+        return cls(robot, HPRobot(axes, offsets), ikgeo, r0)
 
     def peer_pose(self, T: np.ndarray) -> np.ndarray:
         """robokin poses (..., 4, 4) in the peers' convention."""
-        out = np.array(T, dtype=float)
-        out[..., :3, :3] = T[..., :3, :3] @ self.r0.T
-        return out
+        return peer_pose(T, self.r0)
 
     def check_models(self, Q: np.ndarray) -> float:
         """Largest fk difference between robokin and each peer (in their convention; ik-geo's
@@ -81,6 +118,23 @@ class Peers:
             diff = max(diff, float(np.abs(np.array(r).T - T[:3, :3]).max()))
             diff = max(diff, float(np.abs(np.array(p) - T[:3, 3]).max()))
         return diff
+
+
+def hp(robot: rk.Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The robot in IK-Geo's form: joint axes ``H`` and offsets ``P`` between points on them at
+    ``q = 0`` (the last to the tool), and the rotation of ``fk(0)``, which that form lacks."""
+    frames = robot.fk_all(np.zeros(robot.n))
+    axes, points = frames[:-1, :3, 2], frames[:-1, :3, 3]
+    m = robot.fk(np.zeros(robot.n))
+    offsets = np.vstack([points[0], np.diff(points, axis=0), m[:3, 3] - points[-1]])
+    return axes, offsets, m[:3, :3]
+
+
+def peer_pose(T: np.ndarray, r0: np.ndarray) -> np.ndarray:
+    """robokin poses (..., 4, 4) in IK-Geo's convention (the rotation of fk(0) taken off)."""
+    out = np.array(T, dtype=float)
+    out[..., :3, :3] = T[..., :3, :3] @ r0.T
+    return out
 
 
 def columns(pose: np.ndarray) -> list[list[float]]:
@@ -227,6 +281,91 @@ def groups(peers: Peers, T: np.ndarray, subset: int) -> tuple[list[Group], list[
     return [call, batch], goals
 
 
+# -------------------------------------------------------------- families of SP5 and SP6
+
+
+def eaik_exact(er: HPRobot, pose: np.ndarray) -> np.ndarray:
+    """EAIK's distinct solutions that reproduce the pose by its own fk (to 1e-8: its SP6
+    solutions are at times good to 1e-9 only, and flagged least squares then; EAIK 1.2.2 flags
+    every solution of its SP5 family as least squares, exact or not)."""
+    sol = er.IK(pose)
+    out: list[np.ndarray] = []
+    for q in np.asarray(sol.Q).reshape(-1, 6):
+        if np.abs(er.fwdKin(q) - pose).max() < 1e-8 and all(angle_gap(q, o) > 1e-6 for o in out):
+            out.append(q)
+    return np.array(out).reshape(-1, 6)
+
+
+def angle_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest joint difference modulo 2π."""
+    d = np.abs(a - b) % (2 * np.pi)
+    return float(np.minimum(d, 2 * np.pi - d).max())
+
+
+def family_check(robot: rk.Robot, er: HPRobot, T: np.ndarray, Te: np.ndarray) -> dict[str, float]:
+    """Solutions per pose of robokin and EAIK, poses where the two sets are equal, robokin's
+    worst pose error."""
+    b = robot.ik_all(T, limits=False)
+    ours = [b.q[i][b.valid[i] & b.exact[i]] for i in range(len(T))]
+    theirs = [eaik_exact(er, pose) for pose in Te]
+    equal = sum(
+        len(a) == len(e) and all(min(angle_gap(x, y) for y in a) < 1e-6 for x in e)
+        for a, e in zip(ours, theirs, strict=True)
+    )
+    worst = max(float(np.abs(robot.fk(a) - t).max()) for a, t in zip(ours, T, strict=True))
+    return {
+        "robokin_solutions": float(np.mean([len(a) for a in ours])),
+        "eaik_solutions": float(np.mean([len(e) for e in theirs])),
+        "sets_equal": equal,
+        "worst_pose_error": worst,
+    }
+
+
+def family_groups(name: str, n: int, threads: int) -> tuple[list[Group], dict[str, float]]:
+    """The one-call and batch groups of the family's arm against EAIK, and the check."""
+    rows = FAMILY_ARMS[name]
+    robot = rk.Robot.from_dh([rk.Revolute(d=d, a=a, alpha=al, offset=0.3) for d, a, al in rows])
+    if robot.ik_family() != name:
+        raise RuntimeError(f"the {name!r} arm is detected as {robot.ik_family()!r}")
+    axes, offsets, r0 = hp(robot)
+    er = HPRobot(axes, offsets)
+    T = robot.fk(robot.random_q(n, rng=np.random.default_rng(7)))
+    Te = peer_pose(T, r0)
+    check = family_check(robot, er, T[:FAMILY_CHECK], Te[:FAMILY_CHECK])
+    call = Group(
+        f"analytic IK, {name} (EAIK: {er.getKinematicFamily()}), one call",
+        [
+            Case("robokin", "robot.ik_all(T)", "ik(t)", {"ik": robot.ik_all, "t": T[0]}),
+            Case("EAIK", "robot.IK(T)", "ik(t)", {"ik": er.IK, "t": Te[0]}),
+        ],
+    )
+    batch = Group(
+        f"analytic IK, {name}, batch of {n:,} poses",
+        [
+            Case("robokin", "robot.ik_all(T)", "ik(T)", {"ik": robot.ik_all, "T": T}),
+            Case(
+                "EAIK",
+                f"IK_batched(T, {threads})",
+                "ikb(T, k)",
+                {"ikb": er.IK_batched, "T": Te, "k": threads},
+                note=f"{threads} worker threads",
+            ),
+        ],
+        n,
+    )
+    return [call, batch], check
+
+
+def print_family_checks(checks: dict[str, dict[str, float]]) -> None:
+    print(f"\nSP5/SP6 families: robokin and EAIK on {FAMILY_CHECK} random poses of each arm")
+    print(f"  {'family':<50} {'robokin':>8} {'EAIK':>6} {'sets equal':>10} {'worst |fk - T|':>15}")
+    for name, c in checks.items():
+        print(
+            f"  {name:<50} {c['robokin_solutions']:>8.3f} {c['eaik_solutions']:>6.3f} "
+            f"{c['sets_equal']:>10} {c['worst_pose_error']:>15.1e}"
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     args, settings = command_line(__doc__, argv)
 
@@ -255,10 +394,16 @@ def main(argv: list[str] | None = None) -> int:
     print_accuracy(acc, CHECK_POSES)
 
     timed, goals = groups(peers, T, settings.rtb_subset)
+    threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    checks = {}
+    for name in FAMILY_ARMS:
+        more, checks[name] = family_groups(name, FAMILY_BATCH[settings.name], threads or 1)
+        timed += more
+    print_family_checks(checks)
     run(timed, goals, settings)
     if args.json:
         data = report(settings, env, {"peer_models_vs_robokin_fk": {"fk": diff}}, timed, goals)
-        write_json(args.json, {**data, "accuracy": acc})
+        write_json(args.json, {**data, "accuracy": acc, "families": checks})
     return 0
 
 

@@ -111,11 +111,12 @@ def eaik_robot(robot: rk.Robot) -> tuple[HPRobot, np.ndarray]:
 
 def eaik_solutions(er: HPRobot, Te: np.ndarray) -> np.ndarray:
     """EAIK's distinct solutions that reproduce the pose (by its own forward kinematics, to
-    1e-9): EAIK 1.2.2 flags every solution of its SP5 family as least squares, exact or not."""
+    1e-8: its SP6 solutions are at times good to 1e-9 only, and flagged least squares then;
+    EAIK 1.2.2 flags every solution of its SP5 family as least squares, exact or not)."""
     sol = er.IK(Te)
     out: list[np.ndarray] = []
     for q in np.asarray(sol.Q).reshape(-1, 6):
-        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-9
+        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-8
         if exact and (not out or angle_dist(np.array(out), q, "RRRRRR").min() > 1e-6):
             out.append(q)
     return np.array(out).reshape(-1, 6)
