@@ -537,9 +537,11 @@ class Robot:
         The family is found from the chain's geometry at ``q = 0`` (axes ``h_i`` and points on
         them, ``fk(q) = e^{ξ_1 q_1} ⋯ e^{ξ_n q_n} fk(0)``) and ``T fk(0)⁻¹`` split into the
         canonical subproblems of IK-Geo: Cartesian, planar 2R/3R, SCARA, spherical-wrist 6R
-        (PUMA, the Stanford arm: wrist centre from the first three joints, then the wrist by
-        SP4 and SP1) and 6R with three parallel axes (the UR family, up to 8 solutions). Arms
-        with fewer than six joints are solved on the directions they control (:meth:`task`).
+        (PUMA, the Stanford arm: wrist centre from the first three joints, by SP5 when they
+        have no special axes, then the wrist by SP4 and SP1) and 6R with three parallel axes 2,
+        3, 4 (the UR family; SP6 when axes 5, 6 do not meet), each also with the wrist or the
+        parallel axes at the base (solved on the reversed chain); up to 8 solutions. Arms with
+        fewer than six joints are solved on the directions they control (:meth:`task`).
 
         ``T`` of shape (4, 4) gives an array (k, n) of the exact solutions (k = 0 out of
         reach). ``info=True`` gives an :class:`~robokin.ik_analytic.IKSolutions` (``.q``, ``.exact``,
