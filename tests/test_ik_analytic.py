@@ -409,6 +409,15 @@ def test_shoulder_singularity_frees_q1():
     assert "q1 free" in str(res)
 
 
+def newton_zero(f, x: np.ndarray, steps: int = 10) -> np.ndarray:
+    """A zero of f near x: Gauss–Newton steps, Jacobian by finite differences."""
+    for _ in range(steps):
+        jac = np.column_stack([(f(x + 1e-7 * e) - f(x)) / 1e-7 for e in np.eye(len(x))])
+        x = x - np.linalg.lstsq(jac, f(x), rcond=None)[0]
+    assert np.abs(f(x)).max() < 1e-15
+    return x
+
+
 def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
     # Spherical wrist after general axes 1, 2, 3 (SP5); the wrist centre (frame 4's origin) is
     # put on axis 1 by Newton steps on (q2, q3), finite differences.
@@ -427,12 +436,7 @@ def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
     def off_axis(x: np.ndarray) -> np.ndarray:
         return robot.fk_all(np.r_[q[0], x, q[3:]])[4, :2, 3]
 
-    x = q[1:3]
-    for _ in range(8):
-        jac = np.column_stack([(off_axis(x + 1e-7 * e) - off_axis(x)) / 1e-7 for e in np.eye(2)])
-        x = x - np.linalg.solve(jac, off_axis(x))
-    q[1:3] = x
-    assert np.abs(off_axis(x)).max() < 1e-15
+    q[1:3] = newton_zero(off_axis, q[1:3])
     T = robot.fk(q)
     res = robot.ik_all(T, info=True)
     assert len(res) >= 1 and res.exact.all()
@@ -441,7 +445,35 @@ def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
         assert task_error(robot, T, s) < TOL
 
 
-def test_stretched_elbow_merges_the_two_branches():
+def test_axis_6_through_the_base_wrist_frees_q6():
+    # A spherical wrist at the base (axes 1, 2, 3 through (0, 0, 0.4)): the reversed chain's
+    # shoulder singularity is axis 6 through that point, put there by Newton steps on q4, q5.
+    links = [
+        rk.Revolute(d=0.4, alpha=1.1),
+        rk.Revolute(alpha=-0.7),
+        rk.Revolute(d=0.1, a=0.35, alpha=0.8),
+        rk.Revolute(d=0.2, a=0.3, alpha=-1.3),
+        rk.Revolute(d=0.1, a=0.15, alpha=1.0),
+        rk.Revolute(d=0.1, a=0.05, alpha=0.3),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "spherical wrist at the base, axes 4, 5, 6 general"
+    q = np.array([0.3, 0.5, -0.8, 3.3, 0.4, -0.2])
+
+    def off_axis_6(x: np.ndarray) -> np.ndarray:
+        frame = robot.fk_all(np.r_[q[:3], x, q[5]])[5]
+        w = np.array([0.0, 0.0, 0.4]) - frame[:3, 3]
+        return w - (w @ frame[:3, 2]) * frame[:3, 2]
+
+    q[3:5] = newton_zero(off_axis_6, q[3:5])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and res.exact.all()
+    for s, free in zip(res.q, res.free, strict=True):
+        assert rk.FreeMotion("joint", (5,)) in free and s[5] == 0.0
+        assert task_error(robot, T, s) < TOL
+    assert "q6 free" in str(res)
+
     robot = rk.models.load("planar_2r")
     T = robot.fk([0.7, 0.0])
     np.testing.assert_allclose(robot.ik_all(T), [[0.7, 0.0]], atol=1e-7)
