@@ -209,6 +209,8 @@ SP56 = {
     "spherical, general axes 1, 2, 3": "spherical wrist, axes 1, 2, 3 general",
     "spherical at the base": "spherical wrist at the base, axes 4, 5, 6 general",
     "spherical at the base, 5 ∩ 6": "spherical wrist at the base, axes 5 and 6 intersect",
+    "spherical at the base, 4 ∥ 5": "spherical wrist at the base, axes 4 and 5 parallel",
+    "spherical at the base, 5 ∥ 6": "spherical wrist at the base, axes 5 and 6 parallel",
     "parallel 2, 3, 4": "three parallel axes (2, 3, 4)",
     "parallel 3, 4, 5": "three parallel axes (3, 4, 5)",
     "parallel 3, 4, 5, 1 ∩ 2": "three parallel axes (3, 4, 5), axes 1 and 2 intersect",
@@ -234,8 +236,10 @@ def sp56_rows(rng: np.random.Generator, family: str) -> list[tuple[float, float,
         return [*rows, (u(0.4), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), u(0.1), u(PI))]
     if family.startswith("spherical at the base"):
         a5 = 0.0 if family.endswith("5 ∩ 6") else n(0.2)
+        alpha4 = 0.0 if family.endswith("4 ∥ 5") else alpha()
+        alpha5 = 0.0 if family.endswith("5 ∥ 6") else alpha()
         rows = [(u(0.5), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), n(0.5), alpha())]
-        return [*rows, (u(0.4), n(0.3), alpha()), (u(0.2), a5, alpha()), (u(0.2), u(0.1), u(PI))]
+        return [*rows, (u(0.4), n(0.3), alpha4), (u(0.2), a5, alpha5), (u(0.2), u(0.1), u(PI))]
     first = 1 if family == "parallel 2, 3, 4" else 2
     a1 = 0.0 if family.endswith("1 ∩ 2") else n(0.2)
     rows = [(u(0.3), a1, alpha())]
