@@ -674,6 +674,13 @@ pub fn circles(
         0.5 * (s00 - s11),
         s01,
     ];
+    // ‖u − W x‖ = 1 for every x (W a rotation, u = 0): a curve of solutions.
+    let terms = u[0] * u[0] + u[1] * u[1] + s00 + s11;
+    if k.iter().all(|x| x.abs() <= FREE_TOL * (1.0 + terms)) {
+        return Err(NoUniqueSolution(
+            "the equations hold along a curve of angles",
+        ));
+    }
     let (mut phi, mut count) = trig2_roots(&k);
     if count == 0 {
         // The critical points of f, the one where |f| is least.
@@ -1093,6 +1100,9 @@ mod tests {
             [0.5, 0.0],
         );
         assert!(matches!(e, Err(NoUniqueSolution(_))), "{e:?}");
+        // cos θ1 + cos θ2 = 0 and sin θ1 + sin θ2 = 0: θ2 = θ1 + π for every θ1.
+        let e = sp6([x, x, y, y], [z, z, z, z], [x, x, x, x], [0.0, 0.0]);
+        assert!(e.is_err(), "{e:?}");
         // Vectors along their axes: every term constant.
         let e = sp6([x, y, y, x], [z, z, z, z], [z, z, z, z], [0.5, 0.0]);
         assert!(e.is_err());
