@@ -44,6 +44,9 @@ BATCH = {"full": 10_000, "quick": 2_000}
 FAMILY_BATCH = {"full": 2_000, "quick": 500}
 #: poses on which robokin's and EAIK's solution sets are compared per family
 FAMILY_CHECK = 200
+#: two solutions are one when this close (rad): EAIK's least precise (pose error ~1e-7, near
+#: double roots) are off by up to a few 1e-6
+EAIK_MATCH = 1e-5
 #: one arm per family of subproblems 5 and 6: standard DH rows (d, a, α), all offsets 0.3
 FAMILY_ARMS = {
     "spherical wrist, axes 1, 2, 3 general": [
@@ -285,13 +288,15 @@ def groups(peers: Peers, T: np.ndarray, subset: int) -> tuple[list[Group], list[
 
 
 def eaik_exact(er: HPRobot, pose: np.ndarray) -> np.ndarray:
-    """EAIK's distinct solutions that reproduce the pose by its own fk (to 1e-8: its SP6
-    solutions are at times good to 1e-9 only, and flagged least squares then; EAIK 1.2.2 flags
-    every solution of its SP5 family as least squares, exact or not)."""
+    """EAIK's distinct solutions that reproduce the pose by its own fk (to 1e-6: near a double
+    root its SP5 and SP6 solutions are at times good to 1e-7 only, and flagged least squares
+    then; EAIK 1.2.2 flags every solution of its SP5 family as least squares, exact or not)."""
     sol = er.IK(pose)
     out: list[np.ndarray] = []
     for q in np.asarray(sol.Q).reshape(-1, 6):
-        if np.abs(er.fwdKin(q) - pose).max() < 1e-8 and all(angle_gap(q, o) > 1e-6 for o in out):
+        if np.abs(er.fwdKin(q) - pose).max() < 1e-6 and all(
+            angle_gap(q, o) > EAIK_MATCH for o in out
+        ):
             out.append(q)
     return np.array(out).reshape(-1, 6)
 
@@ -309,7 +314,7 @@ def family_check(robot: rk.Robot, er: HPRobot, T: np.ndarray, Te: np.ndarray) ->
     ours = [b.q[i][b.valid[i] & b.exact[i]] for i in range(len(T))]
     theirs = [eaik_exact(er, pose) for pose in Te]
     equal = sum(
-        len(a) == len(e) and all(min(angle_gap(x, y) for y in a) < 1e-6 for x in e)
+        len(a) == len(e) and all(min(angle_gap(x, y) for y in a) < EAIK_MATCH for x in e)
         for a, e in zip(ours, theirs, strict=True)
     )
     worst = max(float(np.abs(robot.fk(a) - t).max()) for a, t in zip(ours, T, strict=True))

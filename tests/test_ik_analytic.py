@@ -109,15 +109,21 @@ def eaik_robot(robot: rk.Robot) -> tuple[HPRobot, np.ndarray]:
     return HPRobot(axes, P), M[:3, :3]
 
 
+#: EAIK's solution and robokin's are one when this close (rad): EAIK's least precise ones (pose
+#: error ~1e-7, near double roots) are off by up to a few 1e-6.
+EAIK_MATCH = 1e-5
+
+
 def eaik_solutions(er: HPRobot, Te: np.ndarray) -> np.ndarray:
     """EAIK's distinct solutions that reproduce the pose (by its own forward kinematics, to
-    1e-8: its SP6 solutions are at times good to 1e-9 only, and flagged least squares then;
-    EAIK 1.2.2 flags every solution of its SP5 family as least squares, exact or not)."""
+    1e-6: near a double root its SP5 and SP6 solutions are at times good to 1e-7 only, and
+    flagged least squares then; EAIK 1.2.2 flags every solution of its SP5 family as least
+    squares, exact or not). robokin's own are checked to 1e-10 by the round trip."""
     sol = er.IK(Te)
     out: list[np.ndarray] = []
     for q in np.asarray(sol.Q).reshape(-1, 6):
-        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-8
-        if exact and (not out or angle_dist(np.array(out), q, "RRRRRR").min() > 1e-6):
+        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-6
+        if exact and (not out or angle_dist(np.array(out), q, "RRRRRR").min() > EAIK_MATCH):
             out.append(q)
     return np.array(out).reshape(-1, 6)
 
@@ -131,7 +137,7 @@ def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
     ours = robot.ik_all(T, limits=False)
     assert len(ours) == len(theirs), (q, ours, theirs)
     for s in theirs:
-        assert angle_dist(ours, s, robot.joint_types).min() < 1e-6, (s, ours)
+        assert angle_dist(ours, s, robot.joint_types).min() < EAIK_MATCH, (s, ours)
 
 
 @pytest.mark.parametrize("name", ["ur5", "ur10e", "puma560"])
@@ -344,11 +350,12 @@ def test_ur_wrist_parallel_to_shoulder_axes_is_coupled():
     assert any(abs(s[4]) < 1e-9 for s in res.q)
 
 
-def test_base_wrist_aligned_fixes_only_q1_plus_q3():
-    # A spherical wrist at the base (a1 = a2 = d2 = 0) with α2 = −α1: q2 = 0 aligns axes 1, 3.
+def base_wrist_arm(alpha2: float) -> rk.Robot:
+    """A spherical wrist at the base (a1 = a2 = d2 = 0: axes 1, 2, 3 through (0, 0, 0.4)),
+    general axes 4, 5, 6."""
     links = [
         rk.Revolute(d=0.4, alpha=1.1),
-        rk.Revolute(alpha=-1.1),
+        rk.Revolute(alpha=alpha2),
         rk.Revolute(d=0.1, a=0.35, alpha=0.8),
         rk.Revolute(d=0.2, a=0.3, alpha=-1.3),
         rk.Revolute(d=0.1, a=0.15, alpha=1.0),
@@ -356,6 +363,12 @@ def test_base_wrist_aligned_fixes_only_q1_plus_q3():
     ]
     robot = rk.Robot.from_dh(links)
     assert robot.ik_family() == "spherical wrist at the base, axes 4, 5, 6 general"
+    return robot
+
+
+def test_base_wrist_aligned_fixes_only_q1_plus_q3():
+    # α2 = −α1: q2 = 0 aligns axes 1 and 3.
+    robot = base_wrist_arm(-1.1)
     q = np.array([0.3, 0.0, -0.8, 0.7, 0.4, -0.2])
     T = robot.fk(q)
     res = robot.ik_all(T, info=True)
@@ -450,18 +463,9 @@ def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
 
 
 def test_axis_6_through_the_base_wrist_frees_q6():
-    # A spherical wrist at the base (axes 1, 2, 3 through (0, 0, 0.4)): the reversed chain's
-    # shoulder singularity is axis 6 through that point, put there by Newton steps on q4, q5.
-    links = [
-        rk.Revolute(d=0.4, alpha=1.1),
-        rk.Revolute(alpha=-0.7),
-        rk.Revolute(d=0.1, a=0.35, alpha=0.8),
-        rk.Revolute(d=0.2, a=0.3, alpha=-1.3),
-        rk.Revolute(d=0.1, a=0.15, alpha=1.0),
-        rk.Revolute(d=0.1, a=0.05, alpha=0.3),
-    ]
-    robot = rk.Robot.from_dh(links)
-    assert robot.ik_family() == "spherical wrist at the base, axes 4, 5, 6 general"
+    # The reversed chain's shoulder singularity: axis 6 through the base wrist's point, put
+    # there by Newton steps on q4, q5.
+    robot = base_wrist_arm(-0.7)
     q = np.array([0.3, 0.5, -0.8, 3.3, 0.4, -0.2])
 
     def off_axis_6(x: np.ndarray) -> np.ndarray:
