@@ -270,6 +270,10 @@ def test_random_arms_of_the_subproblem_5_and_6_families(family, seed):
     q = robot.random_q(rng=rng)
     check_round_trip(robot, q)
     compare_with_eaik(robot, q)
+    # robot.ik answers from the closed form: the solution nearest q0.
+    res = robot.ik(robot.fk(q), q0=q)
+    assert res.success and res.method == "analytic"
+    assert angle_dist(res.q, q, robot.joint_types) < 1e-9
 
 
 @pytest.mark.parametrize("family", sorted(SP56))
