@@ -439,6 +439,17 @@ def newton_zero(f, x: np.ndarray, steps: int = 10) -> np.ndarray:
     return x
 
 
+def assert_joint_free(robot: rk.Robot, q: np.ndarray, joint: int) -> None:
+    """Every solution of fk(q) exact, reproducing the pose, with `joint` free (at 0)."""
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and res.exact.all()
+    for s, free in zip(res.q, res.free, strict=True):
+        assert rk.FreeMotion("joint", (joint,)) in free and s[joint] == 0.0
+        assert task_error(robot, T, s) < TOL
+    assert f"q{joint + 1} free" in str(res)
+
+
 def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
     # Spherical wrist after general axes 1, 2, 3 (SP5); the wrist centre (frame 4's origin) is
     # put on axis 1 by Newton steps on (q2, q3), finite differences.
@@ -458,12 +469,7 @@ def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
         return robot.fk_all(np.r_[q[0], x, q[3:]])[4, :2, 3]
 
     q[1:3] = newton_zero(off_axis, q[1:3])
-    T = robot.fk(q)
-    res = robot.ik_all(T, info=True)
-    assert len(res) >= 1 and res.exact.all()
-    for s, free in zip(res.q, res.free, strict=True):
-        assert rk.FreeMotion("joint", (0,)) in free and s[0] == 0.0
-        assert task_error(robot, T, s) < TOL
+    assert_joint_free(robot, q, 0)
 
 
 def test_axis_6_through_the_base_wrist_frees_q6():
@@ -478,13 +484,7 @@ def test_axis_6_through_the_base_wrist_frees_q6():
         return w - (w @ frame[:3, 2]) * frame[:3, 2]
 
     q[3:5] = newton_zero(off_axis_6, q[3:5])
-    T = robot.fk(q)
-    res = robot.ik_all(T, info=True)
-    assert len(res) >= 1 and res.exact.all()
-    for s, free in zip(res.q, res.free, strict=True):
-        assert rk.FreeMotion("joint", (5,)) in free and s[5] == 0.0
-        assert task_error(robot, T, s) < TOL
-    assert "q6 free" in str(res)
+    assert_joint_free(robot, q, 5)
 
     robot = rk.models.load("planar_2r")
     T = robot.fk([0.7, 0.0])
