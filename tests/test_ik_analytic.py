@@ -5,6 +5,9 @@
   family (spherical wrist with axes 1, 2 intersecting or axes 2, 3 parallel; UR-like with three
   parallel axes): from random configurations, ``ik_all(fk(q))`` contains ``q`` (modulo 2π) and
   every solution reproduces the pose on the arm's task directions to 1e-10.
+* Random arms of the families of subproblems 5 and 6 (spherical wrist after general axes or at
+  the base, three parallel axes 2, 3, 4 or 3, 4, 5 with the other axes general): the same round
+  trip; arms perturbed off the geometry and generic 6R arms are not given a family.
 * EAIK (``eaik``, a C++ IK-Geo implementation) as oracle on the 6R arms: the same number of
   solutions, and the same set.
 * Singular poses (aligned wrist, UR wrist parallel to the shoulder axes), poses out of reach
@@ -106,17 +109,35 @@ def eaik_robot(robot: rk.Robot) -> tuple[HPRobot, np.ndarray]:
     return HPRobot(axes, P), M[:3, :3]
 
 
+#: EAIK's solution and robokin's are one when this close (rad): EAIK's least precise ones (pose
+#: error ~1e-7, near double roots) are off by up to a few 1e-6.
+EAIK_MATCH = 1e-5
+
+
+def eaik_solutions(er: HPRobot, Te: np.ndarray) -> np.ndarray:
+    """EAIK's distinct solutions that reproduce the pose (by its own forward kinematics, to
+    1e-6: near a double root its SP5 and SP6 solutions are at times good to 1e-7 only, and
+    flagged least squares then; EAIK 1.2.2 flags every solution of its SP5 family as least
+    squares, exact or not). robokin's own are checked to 1e-10 by the round trip."""
+    sol = er.IK(Te)
+    out: list[np.ndarray] = []
+    for q in np.asarray(sol.Q).reshape(-1, 6):
+        exact = np.abs(er.fwdKin(q) - Te).max() < 1e-6
+        if exact and (not out or angle_dist(np.array(out), q, "RRRRRR").min() > EAIK_MATCH):
+            out.append(q)
+    return np.array(out).reshape(-1, 6)
+
+
 def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
     er, RM = eaik_robot(robot)
     T = robot.fk(q)
     Te = T.copy()
     Te[:3, :3] = T[:3, :3] @ RM.T
-    sol = er.IK(Te)
-    theirs = np.asarray(sol.Q)[~np.asarray(sol.is_LS, dtype=bool)] if sol.num_solutions() else []
+    theirs = eaik_solutions(er, Te)
     ours = robot.ik_all(T, limits=False)
     assert len(ours) == len(theirs), (q, ours, theirs)
     for s in theirs:
-        assert angle_dist(ours, s, robot.joint_types).min() < 1e-6, (s, ours)
+        assert angle_dist(ours, s, robot.joint_types).min() < EAIK_MATCH, (s, ours)
 
 
 @pytest.mark.parametrize("name", ["ur5", "ur10e", "puma560"])
@@ -185,6 +206,122 @@ def test_random_arms_with_base_and_tool(family):
         compare_with_eaik(robot, q)
 
 
+# ------------------------------------------------- the families of subproblems 5 and 6
+
+#: per family: the DH rows (d, a, α) as functions of the random sources `u` (any sign, up to
+#: the scale), `n` (a nonzero length: 0.3 to 1 times the scale, either sign) and `alpha` (a
+#: twist away from 0 and ±π), and the family robokin must detect.
+SP56 = {
+    "spherical, general axes 1, 2, 3": "spherical wrist, axes 1, 2, 3 general",
+    "spherical at the base": "spherical wrist at the base, axes 4, 5, 6 general",
+    "spherical at the base, 5 ∩ 6": "spherical wrist at the base, axes 5 and 6 intersect",
+    "spherical at the base, 4 ∥ 5": "spherical wrist at the base, axes 4 and 5 parallel",
+    "spherical at the base, 5 ∥ 6": "spherical wrist at the base, axes 5 and 6 parallel",
+    "parallel 2, 3, 4": "three parallel axes (2, 3, 4)",
+    "parallel 3, 4, 5": "three parallel axes (3, 4, 5)",
+    "parallel 3, 4, 5, 1 ∩ 2": "three parallel axes (3, 4, 5), axes 1 and 2 intersect",
+}
+
+
+def sp56_rows(rng: np.random.Generator, family: str) -> list[tuple[float, float, float]]:
+    """Random DH rows (d, a, α) of a 6R arm whose geometry is exactly the family's: a spherical
+    wrist is a = d = 0 where the axes must meet, parallel axes are α = 0; every other length
+    and twist is kept away from the values that would add an intersection or a parallel."""
+
+    def alpha():
+        return rng.choice([1, -1]) * rng.uniform(0.3, PI - 0.3)
+
+    def u(scale):
+        return scale * rng.uniform(-1, 1)
+
+    def n(scale):
+        return scale * rng.choice([1, -1]) * rng.uniform(0.3, 1.0)
+
+    if family == "spherical, general axes 1, 2, 3":
+        rows = [(u(0.5), n(0.3), alpha()), (u(0.3), n(0.6), alpha()), (u(0.2), n(0.5), alpha())]
+        return [*rows, (u(0.4), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), u(0.1), u(PI))]
+    if family.startswith("spherical at the base"):
+        a5 = 0.0 if family.endswith("5 ∩ 6") else n(0.2)
+        alpha4 = 0.0 if family.endswith("4 ∥ 5") else alpha()
+        alpha5 = 0.0 if family.endswith("5 ∥ 6") else alpha()
+        rows = [(u(0.5), 0.0, alpha()), (0.0, 0.0, alpha()), (u(0.2), n(0.5), alpha())]
+        return [*rows, (u(0.4), n(0.3), alpha4), (u(0.2), a5, alpha5), (u(0.2), u(0.1), u(PI))]
+    first = 1 if family == "parallel 2, 3, 4" else 2
+    a1 = 0.0 if family.endswith("1 ∩ 2") else n(0.2)
+    rows = [(u(0.3), a1, alpha())]
+    for i in range(1, 6):
+        parallel = i in (first, first + 1)
+        rows.append((u(0.2), n(0.6) if parallel else n(0.2), 0.0 if parallel else alpha()))
+    return rows
+
+
+def dh_arm(rng: np.random.Generator, rows: list[tuple[float, float, float]]) -> rk.Robot:
+    links = [rk.Revolute(d=d, a=a, alpha=al, offset=rng.uniform(-PI, PI)) for d, a, al in rows]
+    return rk.Robot.from_dh(links)
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+@settings(max_examples=25, deadline=None)
+@given(seed=SEEDS)
+def test_random_arms_of_the_subproblem_5_and_6_families(family, seed):
+    rng = np.random.default_rng(seed)
+    robot = dh_arm(rng, sp56_rows(rng, family))
+    assert robot.ik_family() == SP56[family]
+    q = robot.random_q(rng=rng)
+    check_round_trip(robot, q)
+    compare_with_eaik(robot, q)
+    # robot.ik answers from the closed form: the solution nearest q0.
+    res = robot.ik(robot.fk(q), q0=q)
+    assert res.success and res.method == "analytic"
+    assert angle_dist(res.q, q, robot.joint_types) < 1e-9
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+def test_subproblem_5_and_6_families_with_base_and_tool(family):
+    rng = np.random.default_rng(11)
+    arm = dh_arm(rng, sp56_rows(rng, family))
+    c, s = math.cos(0.4), math.sin(0.4)
+    base = np.array([[c, 0, s, 0.1], [0, 1, 0, -0.3], [-s, 0, c, 0.2], [0, 0, 0, 1.0]])
+    tool = np.array([[1, 0, 0, 0.05], [0, c, -s, 0.0], [0, s, c, 0.12], [0, 0, 0, 1.0]])
+    robot = rk.Robot.from_dh(arm.links, base=base, tool=tool)
+    for q in robot.random_q(5, rng=2):
+        check_round_trip(robot, q)
+        compare_with_eaik(robot, q)
+
+
+@pytest.mark.parametrize("family", sorted(SP56))
+@settings(max_examples=10, deadline=None)
+@given(seed=SEEDS)
+def test_perturbed_family_arms_are_not_misdetected(family, seed):
+    """Off the geometry by 1e-6 (a twist of a parallel pair, an offset where axes meet), the
+    arm is in no family, or (a parallel pair perturbed that another family does not need) in
+    one whose geometry it still has; it then solves the poses exactly."""
+    rng = np.random.default_rng(seed)
+    rows = sp56_rows(rng, family)
+    # The zero a or α of the geometry (the first one the family has) moved off by 1e-6.
+    i, k = next((i, k) for i, row in enumerate(rows) for k in (1, 2) if row[k] == 0.0)
+    rows[i] = tuple(x + 1e-6 if j == k else x for j, x in enumerate(rows[i]))
+    robot = dh_arm(rng, rows)
+    try:
+        name = robot.ik_family()
+    except rk.ModelError as e:
+        assert "robot.ik" in str(e)
+        return
+    assert name != SP56[family]
+    check_round_trip(robot, robot.random_q(rng=rng))
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=SEEDS)
+def test_generic_6r_arms_have_no_family(seed):
+    rng = np.random.default_rng(seed)
+    rows = [
+        (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.3, 2.8)) for _ in range(6)
+    ]
+    with pytest.raises(rk.ModelError, match=r"robot\.ik"):
+        dh_arm(rng, rows).ik_family()
+
+
 # ------------------------------------------------------------------------ singular poses
 
 
@@ -217,6 +354,60 @@ def test_ur_wrist_parallel_to_shoulder_axes_is_coupled():
     assert any(abs(s[4]) < 1e-9 for s in res.q)
 
 
+def base_wrist_arm(alpha2: float) -> rk.Robot:
+    """A spherical wrist at the base (a1 = a2 = d2 = 0: axes 1, 2, 3 through (0, 0, 0.4)),
+    general axes 4, 5, 6."""
+    links = [
+        rk.Revolute(d=0.4, alpha=1.1),
+        rk.Revolute(alpha=alpha2),
+        rk.Revolute(d=0.1, a=0.35, alpha=0.8),
+        rk.Revolute(d=0.2, a=0.3, alpha=-1.3),
+        rk.Revolute(d=0.1, a=0.15, alpha=1.0),
+        rk.Revolute(d=0.1, a=0.05, alpha=0.3),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "spherical wrist at the base, axes 4, 5, 6 general"
+    return robot
+
+
+def test_base_wrist_aligned_fixes_only_q1_plus_q3():
+    # α2 = −α1: q2 = 0 aligns axes 1 and 3.
+    robot = base_wrist_arm(-1.1)
+    q = np.array([0.3, 0.0, -0.8, 0.7, 0.4, -0.2])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    aligned = [i for i in range(len(res)) if abs(res.q[i, 1]) < 1e-9]
+    assert aligned and res.exact.all()
+    for i in aligned:
+        assert rk.FreeMotion("sum", (0, 2)) in res.free[i]
+        assert angle_dist(res.q[i, 0] + res.q[i, 2], q[0] + q[2], "R") < 1e-9
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL
+
+
+def test_axis_1_parallel_to_axes_3_4_5_is_coupled():
+    # Axes 3, 4, 5 parallel (α3 = α4 = 0) and α2 = −α1: q2 = 0 puts axis 1 parallel to them.
+    links = [
+        rk.Revolute(d=0.3, a=0.1, alpha=1.2),
+        rk.Revolute(d=0.1, a=0.2, alpha=-1.2),
+        rk.Revolute(d=0.05, a=0.4),
+        rk.Revolute(d=-0.1, a=0.35),
+        rk.Revolute(d=0.1, a=0.1, alpha=0.9),
+        rk.Revolute(d=0.1, a=0.05, alpha=0.4),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "three parallel axes (3, 4, 5)"
+    q = np.array([0.4, 0.0, 1.0, -0.6, 0.3, 0.7])
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    coupled = [i for i in range(len(res)) if abs(res.q[i, 1]) < 1e-9]
+    assert coupled and res.exact.all()
+    for i in coupled:
+        assert rk.FreeMotion("coupled", (0, 2, 3, 4)) in res.free[i]
+    for s in res.q:
+        assert task_error(robot, T, s) < TOL
+
+
 def test_shoulder_singularity_frees_q1():
     # Without shoulder and elbow offsets the wrist centre can reach axis 1: q2 = π/2 puts the
     # upper arm straight up and q3 = −π/2 the forearm along it (a2 = d4).
@@ -239,7 +430,62 @@ def test_shoulder_singularity_frees_q1():
     assert "q1 free" in str(res)
 
 
-def test_stretched_elbow_merges_the_two_branches():
+def newton_zero(f, x: np.ndarray, steps: int = 10) -> np.ndarray:
+    """A zero of f near x: Gauss–Newton steps, Jacobian by finite differences."""
+    for _ in range(steps):
+        jac = np.column_stack([(f(x + 1e-7 * e) - f(x)) / 1e-7 for e in np.eye(len(x))])
+        x = x - np.linalg.lstsq(jac, f(x), rcond=None)[0]
+    assert np.abs(f(x)).max() < 1e-15
+    return x
+
+
+def assert_joint_free(robot: rk.Robot, q: np.ndarray, joint: int) -> None:
+    """Every solution of fk(q) exact, reproducing the pose, with `joint` free (at 0)."""
+    T = robot.fk(q)
+    res = robot.ik_all(T, info=True)
+    assert len(res) >= 1 and res.exact.all()
+    for s, free in zip(res.q, res.free, strict=True):
+        assert rk.FreeMotion("joint", (joint,)) in free and s[joint] == 0.0
+        assert task_error(robot, T, s) < TOL
+    assert f"q{joint + 1} free" in str(res)
+
+
+def test_wrist_centre_on_axis_1_of_a_general_arm_frees_q1():
+    # Spherical wrist after general axes 1, 2, 3 (SP5); the wrist centre (frame 4's origin) is
+    # put on axis 1 by Newton steps on (q2, q3), finite differences.
+    links = [
+        rk.Revolute(d=0.3, a=0.1, alpha=1.3),
+        rk.Revolute(d=0.05, a=0.4, alpha=0.4),
+        rk.Revolute(d=0.02, a=0.05, alpha=1.1),
+        rk.Revolute(d=0.35, alpha=-1.4),
+        rk.Revolute(alpha=1.2),
+        rk.Revolute(d=0.1),
+    ]
+    robot = rk.Robot.from_dh(links)
+    assert robot.ik_family() == "spherical wrist, axes 1, 2, 3 general"
+    q = np.array([0.4, 2.75, -0.68, 0.5, -0.7, 0.3])
+
+    def off_axis(x: np.ndarray) -> np.ndarray:
+        return robot.fk_all(np.r_[q[0], x, q[3:]])[4, :2, 3]
+
+    q[1:3] = newton_zero(off_axis, q[1:3])
+    assert_joint_free(robot, q, 0)
+
+
+def test_axis_6_through_the_base_wrist_frees_q6():
+    # The reversed chain's shoulder singularity: axis 6 through the base wrist's point, put
+    # there by Newton steps on q4, q5.
+    robot = base_wrist_arm(-0.7)
+    q = np.array([0.3, 0.5, -0.8, 3.3, 0.4, -0.2])
+
+    def off_axis_6(x: np.ndarray) -> np.ndarray:
+        frame = robot.fk_all(np.r_[q[:3], x, q[5]])[5]
+        w = np.array([0.0, 0.0, 0.4]) - frame[:3, 3]
+        return w - (w @ frame[:3, 2]) * frame[:3, 2]
+
+    q[3:5] = newton_zero(off_axis_6, q[3:5])
+    assert_joint_free(robot, q, 5)
+
     robot = rk.models.load("planar_2r")
     T = robot.fk([0.7, 0.0])
     np.testing.assert_allclose(robot.ik_all(T), [[0.7, 0.0]], atol=1e-7)
