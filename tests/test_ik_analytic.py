@@ -128,7 +128,10 @@ def eaik_solutions(er: HPRobot, Te: np.ndarray) -> np.ndarray:
     return np.array(out).reshape(-1, 6)
 
 
-def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
+def compare_with_eaik(robot: rk.Robot, q: np.ndarray, match: float = 1e-6) -> None:
+    """The same solution set as EAIK, each of its solutions within ``match`` (rad) of one of
+    robokin's: 1e-6 where EAIK solves by SP1-SP4 (the UR and spherical-wrist families),
+    ``EAIK_MATCH`` for its SP5 and SP6 solutions."""
     er, RM = eaik_robot(robot)
     T = robot.fk(q)
     Te = T.copy()
@@ -137,7 +140,7 @@ def compare_with_eaik(robot: rk.Robot, q: np.ndarray) -> None:
     ours = robot.ik_all(T, limits=False)
     assert len(ours) == len(theirs), (q, ours, theirs)
     for s in theirs:
-        assert angle_dist(ours, s, robot.joint_types).min() < EAIK_MATCH, (s, ours)
+        assert angle_dist(ours, s, robot.joint_types).min() < match, (s, ours)
 
 
 @pytest.mark.parametrize("name", ["ur5", "ur10e", "puma560"])
@@ -269,7 +272,7 @@ def test_random_arms_of_the_subproblem_5_and_6_families(family, seed):
     assert robot.ik_family() == SP56[family]
     q = robot.random_q(rng=rng)
     check_round_trip(robot, q)
-    compare_with_eaik(robot, q)
+    compare_with_eaik(robot, q, EAIK_MATCH)
     # robot.ik answers from the closed form: the solution nearest q0.
     res = robot.ik(robot.fk(q), q0=q)
     assert res.success and res.method == "analytic"
@@ -286,7 +289,7 @@ def test_subproblem_5_and_6_families_with_base_and_tool(family):
     robot = rk.Robot.from_dh(arm.links, base=base, tool=tool)
     for q in robot.random_q(5, rng=2):
         check_round_trip(robot, q)
-        compare_with_eaik(robot, q)
+        compare_with_eaik(robot, q, EAIK_MATCH)
 
 
 @pytest.mark.parametrize("family", sorted(SP56))

@@ -399,6 +399,14 @@ struct Partial {
     conditioned: bool,
 }
 
+/// The q1 terms of a three-parallel solve (see [`Analytic::shoulder`]).
+#[derive(Clone, Copy)]
+struct Shoulder {
+    r1g: Mat3,
+    z1: Vec3,
+    r1h2_g: Vec3,
+}
+
 impl Partial {
     fn new() -> Partial {
         Partial {
@@ -1132,14 +1140,14 @@ impl Analytic {
                     };
                     let q1 = self.pick(&s1, j, 0, opts, &mut part);
                     part.q[0] = q1;
-                    let r1g = mat_t_mul(&rot(h[0], q1), &g.r);
+                    let shoulder = self.shoulder(g, y, q1);
                     // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
-                    let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&r1g, h[5])));
+                    let s5 = self.sp4_q5.solve(dot(h[1], mat_vec(&shoulder.r1g, h[5])));
                     for j5 in 0..s5.count {
                         let mut s = part;
                         s.q[4] = self.pick(&s5, j5, 4, opts, &mut s);
                         // c is on axis 5: e5 keeps it.
-                        self.three_parallel_rest(g, y, c, s, acc);
+                        self.three_parallel_rest(&shoulder, c, s, acc);
                     }
                 }
             }
@@ -1171,9 +1179,21 @@ impl Analytic {
                     };
                     let q5 = s.q[4];
                     let x5 = add(rotate(h[4], q5, sub(c, p[4])), p[4]);
-                    self.three_parallel_rest(g, y, x5, s, acc);
+                    self.three_parallel_rest(&self.shoulder(g, y, q1), x5, s, acc);
                 }
             }
+        }
+    }
+
+    /// What the rest of a three-parallel solve needs of q1 (once per root of q1): `R1ᵀ R_G`,
+    /// `z1 = e1⁻¹ y` and `R_Gᵀ R1 h2`.
+    fn shoulder(&self, g: &Transform, y: Vec3, q1: f64) -> Shoulder {
+        let (h, p) = (self.h, self.p);
+        let r1 = rot(h[0], q1);
+        Shoulder {
+            r1g: mat_t_mul(&r1, &g.r),
+            z1: add(mat_t_vec(&r1, sub(y, p[0])), p[0]),
+            r1h2_g: mat_t_vec(&g.r, mat_vec(&r1, h[1])),
         }
     }
 
@@ -1182,8 +1202,7 @@ impl Analytic {
     /// from SP1, q2, q3 from SP3, SP1.
     fn three_parallel_rest(
         &self,
-        g: &Transform,
-        y: Vec3,
+        shoulder: &Shoulder,
         x5: Vec3,
         mut s: Partial,
         acc: &mut Acc<'_, '_>,
@@ -1192,11 +1211,8 @@ impl Analytic {
         let (h, p) = (self.h, self.p);
         let s3 = dot(h[2], h[1]).signum();
         let s4 = dot(h[3], h[1]).signum();
-        let (q1, q5) = (s.q[0], s.q[4]);
-        let r1 = rot(h[0], q1);
-        let r1g = mat_t_mul(&r1, &g.r);
-        let z1 = add(mat_t_vec(&r1, sub(y, p[0])), p[0]);
-        let r1h2_g = mat_t_vec(&g.r, mat_vec(&r1, h[1]));
+        let q5 = s.q[4];
+        let Shoulder { r1g, z1, r1h2_g } = *shoulder;
         // R5ᵀ = R(h5, −q5), applied twice below.
         let r5t = rot(h[4], -q5);
         // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6.

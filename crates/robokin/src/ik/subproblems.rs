@@ -111,7 +111,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 }
 
 /// The rotation `R(k, θ) = I + sin θ K + (1 − cos θ) K²` (Rodrigues), `k` a unit vector.
-#[inline]
+#[inline(always)]
 pub fn rot(k: Vec3, theta: f64) -> Mat3 {
     let (s, c) = sin_cos(theta);
     let v = 1.0 - c;
@@ -124,7 +124,8 @@ pub fn rot(k: Vec3, theta: f64) -> Mat3 {
 }
 
 /// `R(k, θ) v` without forming the matrix: `v cos θ + (k × v) sin θ + k (k·v)(1 − cos θ)`.
-#[inline]
+/// Always inlined, as `rot`: the solvers call both in their innermost loops.
+#[inline(always)]
 pub fn rotate(k: Vec3, theta: f64, v: Vec3) -> Vec3 {
     let (s, c) = sin_cos(theta);
     rotate_sin_cos(k, (s, c), v)
