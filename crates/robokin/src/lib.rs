@@ -4,12 +4,13 @@
 //! about or along the local z axis, and a fixed tool transform. [`kinematics`] computes poses
 //! and Jacobians on it, [`singularity`] analyses rank, [`ik`] solves for joint values,
 //! [`dynamics`] computes torques, mass and Coriolis matrices, accelerations and motions,
-//! [`batch`] runs many configurations in parallel.
+//! [`batch`] runs many configurations in parallel, [`lanes`] several at once in SIMD lanes.
 
 pub mod batch;
 pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
+pub mod lanes;
 pub mod linalg;
 pub mod model;
 pub mod rng;

@@ -1,7 +1,10 @@
 //! Small dense linear algebra: a singular value decomposition by one-sided Jacobi rotations
 //! (accurate to the last digits for the small singular values that decide rank) and the
 //! volume `√det(Aᵀ A)` of a tall matrix by Householder QR, and a Cholesky solve for the small
-//! symmetric positive definite systems of the numeric inverse kinematics.
+//! symmetric positive definite systems of the numeric inverse kinematics (and, on lanes, of
+//! the forward dynamics).
+
+use crate::lanes::Real;
 
 /// `A = U Σ Vᵀ` of an `m × n` matrix: `s` descending (length `min(m, n)`), `u` the full
 /// `m × m` and `v` the full `n × n` orthogonal factors, row-major.
@@ -188,13 +191,28 @@ pub fn gram_volume(a: &mut [f64], m: usize, k: usize) -> f64 {
 /// caller that knows its scale passes, say, 1e-14 times the largest diagonal entry).
 /// Allocates nothing.
 pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64], min_pivot: f64) -> bool {
+    cholesky_solve_lanes(a, n, b, min_pivot) == 0
+}
+
+/// [`cholesky_solve`] on lanes: returns the lanes (bit `l` for lane `l`) whose matrix is not
+/// positive definite, their `b` unspecified; the others are solved as alone.
+#[inline(always)]
+pub fn cholesky_solve_lanes<R: Real>(a: &mut [R], n: usize, b: &mut [R], min_pivot: R) -> u32 {
+    let all = (1u32 << R::LANES) - 1;
+    let mut failed = 0;
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {
             d -= a[j * n + k] * a[j * n + k];
         }
-        if !(d > min_pivot && d.is_finite()) {
-            return false;
+        for l in 0..R::LANES {
+            let (dl, min) = (d.lane(l), min_pivot.lane(l));
+            if !(dl > min && dl.is_finite()) {
+                failed |= 1 << l;
+            }
+        }
+        if failed == all {
+            return failed;
         }
         let d = d.sqrt();
         a[j * n + j] = d;
@@ -221,7 +239,7 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64], min_pivot: f64) ->
         }
         b[i] = s / a[i * n + i];
     }
-    true
+    failed
 }
 
 #[cfg(test)]

@@ -4,79 +4,103 @@
 //! `x` of its child frame to `r x + p` in its parent frame. Composition `a.compose(&b)` is the
 //! matrix product `A B` of the homogeneous 4×4 forms.
 
-/// A 3-vector.
-pub type Vec3 = [f64; 3];
+use crate::lanes::{splat, Real};
+
+/// A 3-vector (of lanes, for `R` other than `f64`).
+pub type Vec3<R = f64> = [R; 3];
 
 /// `(sin x, cos x)`, within an ulp or so of the library functions and about three times as fast
 /// for joint angles: Cody–Waite reduction by π/2 and the classic minimax polynomials on
 /// [−π/4, π/4] (the fdlibm coefficients). Arguments beyond `2^20 π/2` use the library.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !sin_cos_in_range(x) {
+        return x.sin_cos();
+    }
+    sin_cos_reduced(x)
+}
+
+/// Whether [`sin_cos_reduced`] serves `x` (not NaN, not ±inf, `|x| < 1.6e6`).
+#[inline(always)]
+pub(crate) fn sin_cos_in_range(x: f64) -> bool {
+    x.abs() < 1.6e6
+}
+
+/// The body of [`sin_cos`] for arguments in range, lane by lane for [`Real`] lanes.
+#[inline(always)]
+pub(crate) fn sin_cos_reduced<R: Real>(x: R) -> (R, R) {
     // π/2 as a 33-bit head (k · head is exact for |k| < 2^20) plus a tail.
     const PIO2_HI: f64 = 1.570_796_326_734_125_6e0;
     const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
-    // Also NaN and ±inf take the library path.
-    if x.is_nan() || x.abs() >= 1.6e6 {
-        return x.sin_cos();
-    }
-    // Round to the nearest integer by adding and removing 1.5 · 2^52 (no SSE4.1 needed).
+    // Round to the nearest integer by adding and removing 1.5 · 2^52 (no SSE4.1 needed); the
+    // shifted value holds k in the low bits of its mantissa.
     const SHIFTER: f64 = 6_755_399_441_055_744.0;
-    let k = (x * std::f64::consts::FRAC_2_PI + SHIFTER) - SHIFTER;
+    let shifted = x * std::f64::consts::FRAC_2_PI + SHIFTER;
+    let k = shifted - SHIFTER;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
     let sin_r = r + r
         * z
-        * (-1.666_666_666_666_663_2e-1
-            + z * (8.333_333_333_322_49e-3
-                + z * (-1.984_126_982_985_795e-4
-                    + z * (2.755_731_370_707_007e-6
-                        + z * (-2.505_076_025_340_686_3e-8 + z * 1.589_690_995_211_55e-10)))));
+        * (z * (z
+            * (z * (z * (z * 1.589_690_995_211_55e-10 - 2.505_076_025_340_686_3e-8)
+                + 2.755_731_370_707_007e-6)
+                - 1.984_126_982_985_795e-4)
+            + 8.333_333_333_322_49e-3)
+            - 1.666_666_666_666_663_2e-1);
     let poly = z
         * z
-        * (4.166_666_666_666_66e-2
-            + z * (-1.388_888_888_887_411e-3
-                + z * (2.480_158_728_947_673e-5
-                    + z * (-2.755_731_435_139_066_3e-7
-                        + z * (2.087_572_321_298_175e-9 + z * -1.135_964_755_778_819_5e-11)))));
+        * (z * (z
+            * (z * (z * (z * -1.135_964_755_778_819_5e-11 + 2.087_572_321_298_175e-9)
+                - 2.755_731_435_139_066_3e-7)
+                + 2.480_158_728_947_673e-5)
+            - 1.388_888_888_887_411e-3)
+            + 4.166_666_666_666_66e-2);
     // 1 − z/2 + poly, with the rounding error of 1 − z/2 put back.
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    let cos_r = w + (((1.0 - w) - hz) + poly);
+    let one = R::splat(1.0);
+    let hz = z * 0.5;
+    let w = one - hz;
+    let cos_r = w + (((one - w) - hz) + poly);
     // The quadrant k mod 4 picks (sin r, cos r), (cos r, −sin r), (−sin r, −cos r) or
     // (−cos r, sin r): selected with bit masks, since random joint angles defeat a branch.
-    let quadrant = (k as i64 as u64) & 3;
+    let sin = R::map3(sin_r, cos_r, shifted, |s, c, k| turn(s, c, k, |q| q >> 1));
+    let cos = R::map3(cos_r, sin_r, shifted, |c, s, k| {
+        turn(c, s, k, |q| q ^ (q >> 1))
+    });
+    (sin, cos)
+}
+
+/// `a` (even quadrant) or `b` (odd), negated where `negate(quadrant)` has its low bit set; the
+/// quadrant is in the low bits of `shifted`.
+#[inline(always)]
+fn turn(a: f64, b: f64, shifted: f64, negate: impl Fn(u64) -> u64) -> f64 {
+    let quadrant = shifted.to_bits() & 3;
     let swap = 0u64.wrapping_sub(quadrant & 1);
-    let pick = |a: f64, b: f64| f64::from_bits((a.to_bits() & !swap) | (b.to_bits() & swap));
-    let sin_sign = (quadrant >> 1) << 63;
-    let cos_sign = ((quadrant ^ (quadrant >> 1)) & 1) << 63;
-    (
-        f64::from_bits(pick(sin_r, cos_r).to_bits() ^ sin_sign),
-        f64::from_bits(pick(cos_r, sin_r).to_bits() ^ cos_sign),
-    )
+    let picked = (a.to_bits() & !swap) | (b.to_bits() & swap);
+    f64::from_bits(picked ^ ((negate(quadrant) & 1) << 63))
 }
 
 #[inline(always)]
-pub fn add(a: Vec3, b: Vec3) -> Vec3 {
+pub fn add<R: Real>(a: Vec3<R>, b: Vec3<R>) -> Vec3<R> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 #[inline(always)]
-pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
+pub fn sub<R: Real>(a: Vec3<R>, b: Vec3<R>) -> Vec3<R> {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 #[inline(always)]
-pub fn scale(a: Vec3, s: f64) -> Vec3 {
+pub fn scale<R: Real>(a: Vec3<R>, s: R) -> Vec3<R> {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 
 #[inline(always)]
-pub fn dot(a: Vec3, b: Vec3) -> f64 {
+pub fn dot<R: Real>(a: Vec3<R>, b: Vec3<R>) -> R {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline(always)]
-pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
+pub fn cross<R: Real>(a: Vec3<R>, b: Vec3<R>) -> Vec3<R> {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -126,9 +150,9 @@ pub fn rotation_log(r: &[[f64; 3]; 3]) -> Vec3 {
 
 /// A rigid-body transform: rotation `r` (row-major) then translation `p`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Transform {
-    pub r: [[f64; 3]; 3],
-    pub p: Vec3,
+pub struct Transform<R = f64> {
+    pub r: [[R; 3]; 3],
+    pub p: Vec3<R>,
 }
 
 impl Default for Transform {
@@ -194,58 +218,6 @@ impl Transform {
         ]);
     }
 
-    /// `self · other`.
-    #[inline(always)]
-    pub fn compose(&self, o: &Transform) -> Transform {
-        let a = &self.r;
-        let b = &o.r;
-        let r = std::array::from_fn(|i| {
-            std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
-        });
-        let p = std::array::from_fn(|i| {
-            a[i][0] * o.p[0] + a[i][1] * o.p[1] + a[i][2] * o.p[2] + self.p[i]
-        });
-        Transform { r, p }
-    }
-
-    /// `self · Rz(angle)`, cheaper than a full product: only the first two columns change.
-    #[inline(always)]
-    pub fn then_rot_z(&self, angle: f64) -> Transform {
-        let (s, c) = sin_cos(angle);
-        let mut r = self.r;
-        for row in r.iter_mut() {
-            let (x, y) = (row[0], row[1]);
-            row[0] = c * x + s * y;
-            row[1] = c * y - s * x;
-        }
-        Transform { r, p: self.p }
-    }
-
-    /// `self · Tx(a) Rx(α) Tz(d)` with `ca = cos α`, `sa = sin α`: the DH step, without a full
-    /// product (columns 1 and 2 turn about column 0, the origin moves along columns 0 and 2).
-    #[inline(always)]
-    pub fn then_dh(&self, a: f64, ca: f64, sa: f64, d: f64) -> Transform {
-        let mut r = self.r;
-        let mut p = self.p;
-        for (row, pk) in r.iter_mut().zip(p.iter_mut()) {
-            let (x, y, z) = (row[0], row[1], row[2]);
-            row[1] = ca * y + sa * z;
-            row[2] = ca * z - sa * y;
-            *pk += a * x + d * row[2];
-        }
-        Transform { r, p }
-    }
-
-    /// `self · Tz(d)`: the origin moves along the frame's own z axis.
-    #[inline(always)]
-    pub fn then_trans_z(&self, d: f64) -> Transform {
-        let z = self.z_axis();
-        Transform {
-            r: self.r,
-            p: add(self.p, scale(z, d)),
-        }
-    }
-
     /// The inverse transform.
     pub fn inverse(&self) -> Transform {
         let r = &self.r;
@@ -260,34 +232,6 @@ impl Transform {
             r: rt,
             p: scale(p, -1.0),
         }
-    }
-
-    /// `r v`.
-    #[inline(always)]
-    pub fn rotate(&self, v: Vec3) -> Vec3 {
-        let r = &self.r;
-        [
-            r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
-            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
-            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
-        ]
-    }
-
-    /// `rᵀ v`: a base-frame vector in this frame's coordinates.
-    #[inline(always)]
-    pub fn rotate_inv(&self, v: Vec3) -> Vec3 {
-        let r = &self.r;
-        [
-            r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
-            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
-            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
-        ]
-    }
-
-    /// The frame's z axis in parent coordinates (third column of `r`).
-    #[inline(always)]
-    pub fn z_axis(&self) -> Vec3 {
-        [self.r[0][2], self.r[1][2], self.r[2][2]]
     }
 
     /// A rotation that takes the z axis onto the unit vector `axis` (the shortest arc;
@@ -348,6 +292,98 @@ impl Transform {
             return Err("rotation part is a reflection (det = -1)".into());
         }
         Ok(())
+    }
+}
+
+/// The operations the kernels apply to frames, also lane by lane.
+impl<R: Real> Transform<R> {
+    /// `t` in every lane.
+    #[inline(always)]
+    pub fn splat(t: &Transform) -> Transform<R> {
+        Transform {
+            r: t.r.map(splat),
+            p: splat(t.p),
+        }
+    }
+
+    /// `self · other`.
+    #[inline(always)]
+    pub fn compose(&self, o: &Transform<R>) -> Transform<R> {
+        let a = &self.r;
+        let b = &o.r;
+        let r = std::array::from_fn(|i| {
+            std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+        });
+        let p = std::array::from_fn(|i| {
+            a[i][0] * o.p[0] + a[i][1] * o.p[1] + a[i][2] * o.p[2] + self.p[i]
+        });
+        Transform { r, p }
+    }
+
+    /// `self · Rz(angle)`, cheaper than a full product: only the first two columns change.
+    #[inline(always)]
+    pub fn then_rot_z(&self, angle: R) -> Transform<R> {
+        let (s, c) = Real::sin_cos(angle);
+        let mut r = self.r;
+        for row in r.iter_mut() {
+            let (x, y) = (row[0], row[1]);
+            row[0] = c * x + s * y;
+            row[1] = c * y - s * x;
+        }
+        Transform { r, p: self.p }
+    }
+
+    /// `self · Tx(a) Rx(α) Tz(d)` with `ca = cos α`, `sa = sin α`: the DH step, without a full
+    /// product (columns 1 and 2 turn about column 0, the origin moves along columns 0 and 2).
+    #[inline(always)]
+    pub fn then_dh(&self, a: f64, ca: f64, sa: f64, d: f64) -> Transform<R> {
+        let mut r = self.r;
+        let mut p = self.p;
+        for (row, pk) in r.iter_mut().zip(p.iter_mut()) {
+            let (x, y, z) = (row[0], row[1], row[2]);
+            row[1] = y * ca + z * sa;
+            row[2] = z * ca - y * sa;
+            *pk += x * a + row[2] * d;
+        }
+        Transform { r, p }
+    }
+
+    /// `self · Tz(d)`: the origin moves along the frame's own z axis.
+    #[inline(always)]
+    pub fn then_trans_z(&self, d: R) -> Transform<R> {
+        let z = self.z_axis();
+        Transform {
+            r: self.r,
+            p: add(self.p, scale(z, d)),
+        }
+    }
+
+    /// `r v`.
+    #[inline(always)]
+    pub fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
+        let r = &self.r;
+        [
+            r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+        ]
+    }
+
+    /// `rᵀ v`: a base-frame vector in this frame's coordinates.
+    #[inline(always)]
+    pub fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
+        let r = &self.r;
+        [
+            r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+        ]
+    }
+
+    /// The frame's z axis in parent coordinates (third column of `r`).
+    #[inline(always)]
+    pub fn z_axis(&self) -> Vec3<R> {
+        [self.r[0][2], self.r[1][2], self.r[2][2]]
     }
 }
 

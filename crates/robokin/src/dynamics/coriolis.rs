@@ -11,18 +11,25 @@
 use super::{
     add6, cross_motion, dot6, join, mat3_apply, mat3_apply_t, top, Dynamics, Vec6, Workspace,
 };
+use crate::lanes::Real;
 use crate::spatial::{add, cross, dot, sub, Vec3};
 
 impl Dynamics<'_> {
     /// `C(q, q̇)` with `C_kj = Σ_i c_ijk q̇_i`, row-major into `out[..n²]`:
     /// `C_ij = S_iᵀ (I^c_m Ṡ_j + B^c_m S_j)`, `m = max(i, j)`, where `I^c_m` and `B^c_m` sum
     /// the links' `I_b` and `B(I_b, v_b)` from link `m` to the tip.
-    #[inline]
-    pub fn coriolis_matrix(&self, ws: &mut Workspace, q: &[f64], qd: &[f64], out: &mut [f64]) {
+    #[inline(always)]
+    pub fn coriolis_matrix<R: Real>(
+        &self,
+        ws: &mut Workspace<R>,
+        q: &[R],
+        qd: &[R],
+        out: &mut [R],
+    ) {
         let n = self.n();
         self.sweep(ws, q, Some(qd));
         // From the tip: composite inertia, composite B (as B_ω and f), and Ṡ_j in `force`.
-        let (mut b_w, mut f_sum) = ([[0.0; 3]; 3], [0.0; 3]);
+        let (mut b_w, mut f_sum) = ([[R::zero(); 3]; 3], [R::zero(); 3]);
         for i in (0..n).rev() {
             let (inertia, v) = (ws.links[i].inertia, ws.links[i].vel);
             let (w, lin) = (top(&v), [v[3], v[4], v[5]]);
@@ -30,7 +37,8 @@ impl Dynamics<'_> {
             let (mom, f) = (top(&iv), [iv[3], iv[4], iv[5]]);
             // [ω]× I_o, column by column; with I_o symmetric, [ω]× I_o − I_o [ω]× = P + Pᵀ.
             let io = &inertia.i;
-            let cols: [Vec3; 3] = std::array::from_fn(|k| cross(w, [io[0][k], io[1][k], io[2][k]]));
+            let cols: [Vec3<R>; 3] =
+                std::array::from_fn(|k| cross(w, [io[0][k], io[1][k], io[2][k]]));
             let h = inertia.h;
             // [v]×[h]× + [h]×[v]× = h vᵀ + v hᵀ − 2 (v · h) 1.
             let vh = dot(lin, h);
@@ -43,11 +51,11 @@ impl Dynamics<'_> {
                         (1, 2) => -mom[0],
                         (2, 0) => -mom[1],
                         (2, 1) => mom[0],
-                        _ => 0.0,
+                        _ => R::zero(),
                     };
-                    let diag = if r == c { 2.0 * vh } else { 0.0 };
+                    let diag = if r == c { vh * 2.0 } else { R::zero() };
                     let hv = h[r] * lin[c] + lin[r] * h[c] - diag;
-                    *x += 0.5 * (cols[c][r] + cols[r][c] - hv - skew_n);
+                    *x += (cols[c][r] + cols[r][c] - hv - skew_n) * 0.5;
                 }
             }
             f_sum = add(f_sum, f);
@@ -74,8 +82,11 @@ impl Dynamics<'_> {
             }
             // Column m above the diagonal: S_iᵀ (I^c_m Ṡ_m + B^c_m S_m), where
             // B^c_m S_m = (B_ω s_ω, −f × s_ω).
-            let bs = join(mat3_apply(&l.b_w, sw), sub([0.0; 3], cross(l.b_f, sw)));
-            let r: Vec6 = add6(&ic.apply(sd), &bs);
+            let bs = join(
+                mat3_apply(&l.b_w, sw),
+                sub([R::zero(); 3], cross(l.b_f, sw)),
+            );
+            let r: Vec6<R> = add6(&ic.apply(sd), &bs);
             for i in 0..m {
                 out[i * n + m] = dot6(&ws.links[i].axis, &r);
             }

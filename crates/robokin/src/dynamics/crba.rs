@@ -4,21 +4,23 @@ use super::{
     add6, axpy6, bottom, cross_motion, dot6, join, top, Dynamics, Inertia, SingularMassMatrix,
     Vec6, Workspace,
 };
-use crate::linalg::cholesky_solve;
+use crate::lanes::{splat, Real};
+use crate::linalg::cholesky_solve_lanes;
 use crate::spatial::{add, cross, scale, Vec3};
 
 impl Dynamics<'_> {
     /// The joint-space mass matrix `D(q)` (rotor inertias on the diagonal), row-major into
     /// `out[..n²]`.
-    #[inline]
-    pub fn mass_matrix(&self, ws: &mut Workspace, q: &[f64], out: &mut [f64]) {
+    #[inline(always)]
+    pub fn mass_matrix<R: Real>(&self, ws: &mut Workspace<R>, q: &[R], out: &mut [R]) {
         self.sweep(ws, q, None);
         self.composite_into(ws, out);
     }
 
     /// `D` from the axes and inertias of the last sweep; leaves the composite inertias in
     /// `ws.inertia`.
-    pub(super) fn composite_into(&self, ws: &mut Workspace, out: &mut [f64]) {
+    #[inline(always)]
+    pub(super) fn composite_into<R: Real>(&self, ws: &mut Workspace<R>, out: &mut [R]) {
         let n = self.n();
         let mut c = Inertia::default();
         for i in (0..n).rev() {
@@ -30,7 +32,7 @@ impl Dynamics<'_> {
                 out[i * n + j] = d;
                 out[j * n + i] = d;
             }
-            out[i * n + i] += self.bodies[i].armature;
+            out[i * n + i] = out[i * n + i] + self.bodies[i].armature;
         }
     }
 
@@ -45,6 +47,24 @@ impl Dynamics<'_> {
         gravity: Vec3,
         out: &mut [f64],
     ) -> Result<(), SingularMassMatrix> {
+        match self.forward_dynamics_lanes(ws, q, qd, tau, gravity, out) {
+            0 => Ok(()),
+            _ => Err(SingularMassMatrix),
+        }
+    }
+
+    /// [`Dynamics::forward_dynamics`] on lanes: returns the lanes (bit `l` for lane `l`) whose
+    /// mass matrix is singular, their `out` undefined.
+    #[inline(always)]
+    pub fn forward_dynamics_lanes<R: Real>(
+        &self,
+        ws: &mut Workspace<R>,
+        q: &[R],
+        qd: &[R],
+        tau: &[R],
+        gravity: Vec3,
+        out: &mut [R],
+    ) -> u32 {
         let n = self.n();
         assert!(
             tau.len() == n && qd.len() == n,
@@ -54,7 +74,7 @@ impl Dynamics<'_> {
         // sweep leaves the axes, velocities and inertias) and the CRBA: link `i`'s force is
         // `I_i a_i + v_i ×* I_i v_i` with `a_i = Σ_{j ≤ i} (v_j × S_j) q̇_j − gravity`.
         self.sweep(ws, q, Some(qd));
-        let mut a: Vec6 = join([0.0; 3], scale(gravity, -1.0));
+        let mut a: Vec6<R> = join([R::zero(); 3], splat(scale(gravity, -1.0)));
         for (l, &u) in ws.links.iter_mut().zip(qd) {
             a = axpy6(&a, u, &cross_motion(&l.vel, &l.axis));
             let (inertia, v) = (&l.inertia, &l.vel);
@@ -66,7 +86,7 @@ impl Dynamics<'_> {
             );
             l.force = add6(&inertia.apply(&a), &vxh);
         }
-        let mut f: Vec6 = [0.0; 6];
+        let mut f: Vec6<R> = [R::zero(); 6];
         for i in (0..n).rev() {
             f = add6(&f, &ws.links[i].force);
             out[i] = tau[i] - dot6(&ws.links[i].axis, &f) - self.friction(i, qd[i]);
@@ -74,13 +94,9 @@ impl Dynamics<'_> {
         let mut d = std::mem::take(&mut ws.mat);
         self.composite_into(ws, &mut d);
         // The largest diagonal entry sets the scale below which a pivot counts as zero.
-        let scale = (0..n).fold(0.0f64, |m, i| m.max(d[i * n + i]));
-        let solved = cholesky_solve(&mut d, n, &mut out[..n], 1e-14 * scale);
+        let scale = (0..n).fold(R::zero(), |m, i| m.max(d[i * n + i]));
+        let singular = cholesky_solve_lanes(&mut d, n, &mut out[..n], scale * 1e-14);
         ws.mat = d;
-        if solved {
-            Ok(())
-        } else {
-            Err(SingularMassMatrix)
-        }
+        singular
     }
 }

@@ -32,57 +32,61 @@ mod simulate;
 
 pub use simulate::{rk4, SimulateError, Trajectory};
 
+use crate::lanes::{splat, Real};
 use crate::model::{Body, Chain, JointKind, ModelError};
-use crate::spatial::{add, cross, dot, scale, Vec3};
+use crate::spatial::{add, cross, dot, scale, Transform, Vec3};
 
 /// A spatial motion `(ω, v)` or force `(n, f)`.
-pub type Vec6 = [f64; 6];
+pub type Vec6<R = f64> = [R; 6];
+
+/// A 3 × 3 matrix (of lanes).
+type Mat3<R> = [[R; 3]; 3];
 
 #[inline(always)]
-fn top(x: &Vec6) -> Vec3 {
+fn top<R: Real>(x: &Vec6<R>) -> Vec3<R> {
     [x[0], x[1], x[2]]
 }
 
 #[inline(always)]
-fn bottom(x: &Vec6) -> Vec3 {
+fn bottom<R: Real>(x: &Vec6<R>) -> Vec3<R> {
     [x[3], x[4], x[5]]
 }
 
 #[inline(always)]
-fn join(a: Vec3, b: Vec3) -> Vec6 {
+fn join<R: Real>(a: Vec3<R>, b: Vec3<R>) -> Vec6<R> {
     [a[0], a[1], a[2], b[0], b[1], b[2]]
 }
 
 #[inline(always)]
-fn add6(a: &Vec6, b: &Vec6) -> Vec6 {
+fn add6<R: Real>(a: &Vec6<R>, b: &Vec6<R>) -> Vec6<R> {
     std::array::from_fn(|k| a[k] + b[k])
 }
 
 #[inline(always)]
-fn axpy6(a: &Vec6, s: f64, b: &Vec6) -> Vec6 {
+fn axpy6<R: Real>(a: &Vec6<R>, s: R, b: &Vec6<R>) -> Vec6<R> {
     std::array::from_fn(|k| a[k] + s * b[k])
 }
 
 #[inline(always)]
-fn dot6(a: &Vec6, b: &Vec6) -> f64 {
+fn dot6<R: Real>(a: &Vec6<R>, b: &Vec6<R>) -> R {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
 }
 
 /// `A x` for a 3 × 3 matrix.
 #[inline(always)]
-fn mat3_apply(a: &crate::model::Mat3, x: Vec3) -> Vec3 {
+fn mat3_apply<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
     [dot(a[0], x), dot(a[1], x), dot(a[2], x)]
 }
 
 /// `Aᵀ x` for a 3 × 3 matrix.
 #[inline(always)]
-fn mat3_apply_t(a: &crate::model::Mat3, x: Vec3) -> Vec3 {
+fn mat3_apply_t<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
     std::array::from_fn(|k| a[0][k] * x[0] + a[1][k] * x[1] + a[2][k] * x[2])
 }
 
 /// Motion cross motion: `(ω, v) × (ω', v') = (ω × ω', ω × v' + v × ω')`.
 #[inline(always)]
-fn cross_motion(m: &Vec6, x: &Vec6) -> Vec6 {
+fn cross_motion<R: Real>(m: &Vec6<R>, x: &Vec6<R>) -> Vec6<R> {
     let (w, v) = (top(m), bottom(m));
     join(cross(w, top(x)), add(cross(w, bottom(x)), cross(v, top(x))))
 }
@@ -91,31 +95,31 @@ fn cross_motion(m: &Vec6, x: &Vec6) -> Vec6 {
 /// inertia `i` about the origin. Applied to a motion it gives the momentum
 /// `(i ω + h × v, m v − h × ω)`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Inertia {
-    m: f64,
-    h: Vec3,
-    i: [[f64; 3]; 3],
+struct Inertia<R = f64> {
+    m: R,
+    h: Vec3<R>,
+    i: Mat3<R>,
 }
 
-impl Inertia {
+impl<R: Real> Inertia<R> {
     /// Body `b`, whose moving frame is `(r, p)` in the base: `i = R I_c Rᵀ − m [c]×²` with
     /// `c` the centre of mass in the base.
     #[inline(always)]
-    fn of(b: &Body, t: &crate::spatial::Transform) -> Inertia {
-        let c = add(t.rotate(b.com), t.p);
+    fn of(b: &Body, t: &Transform<R>) -> Inertia<R> {
+        let c = add(t.rotate(splat(b.com)), t.p);
         let (r, ic, m) = (&t.r, &b.inertia, b.mass);
         // R I_c, then its product with Rᵀ, which is symmetric: six entries.
-        let ri: [[f64; 3]; 3] = std::array::from_fn(|x| {
+        let ri: Mat3<R> = std::array::from_fn(|x| {
             std::array::from_fn(|y| r[x][0] * ic[0][y] + r[x][1] * ic[1][y] + r[x][2] * ic[2][y])
         });
         let e = |x: usize, y: usize| {
-            ri[x][0] * r[y][0] + ri[x][1] * r[y][1] + ri[x][2] * r[y][2] - m * c[x] * c[y]
+            ri[x][0] * r[y][0] + ri[x][1] * r[y][1] + ri[x][2] * r[y][2] - c[x] * m * c[y]
         };
-        let cc = m * dot(c, c);
+        let cc = dot(c, c) * m;
         let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
         Inertia {
-            m,
-            h: scale(c, m),
+            m: R::splat(m),
+            h: scale(c, R::splat(m)),
             i: [
                 [e(0, 0) + cc, xy, xz],
                 [xy, e(1, 1) + cc, yz],
@@ -125,7 +129,7 @@ impl Inertia {
     }
 
     #[inline(always)]
-    fn apply(&self, x: &Vec6) -> Vec6 {
+    fn apply(&self, x: &Vec6<R>) -> Vec6<R> {
         let (w, v) = (top(x), bottom(x));
         let i = &self.i;
         let iw = [
@@ -140,23 +144,23 @@ impl Inertia {
     }
 
     #[inline(always)]
-    fn add_assign(&mut self, o: &Inertia) {
+    fn add_assign(&mut self, o: &Inertia<R>) {
         self.m += o.m;
         self.h = add(self.h, o.h);
         for (a, b) in self.i.iter_mut().zip(&o.i) {
             for (x, y) in a.iter_mut().zip(b) {
-                *x += y;
+                *x += *y;
             }
         }
     }
 }
 
 /// Preallocated scratch for the dynamics of chains of up to `n` joints (two allocations:
-/// creating one costs about as much as an RNEA).
+/// creating one costs about as much as an RNEA), for one configuration or for `R`'s lanes.
 #[derive(Clone, Debug)]
-pub struct Workspace {
-    links: Vec<LinkScratch>,
-    mat: Vec<f64>,
+pub struct Workspace<R: Real = f64> {
+    links: Vec<LinkScratch<R>>,
+    mat: Vec<R>,
 }
 
 /// Per link: joint axis, velocity, a force (or `Ṡ`), an inertia (the link's or a composite)
@@ -164,21 +168,21 @@ pub struct Workspace {
 /// [`Dynamics::coriolis_matrix`]), all in base coordinates; or, for the RNEA, the force in the
 /// link's own frame and that frame in its parent's.
 #[derive(Clone, Copy, Debug, Default)]
-struct LinkScratch {
-    local: crate::model::Local,
-    axis: Vec6,
-    vel: Vec6,
-    force: Vec6,
-    inertia: Inertia,
-    b_w: crate::model::Mat3,
-    b_f: Vec3,
+struct LinkScratch<R: Real> {
+    local: crate::model::Local<R>,
+    axis: Vec6<R>,
+    vel: Vec6<R>,
+    force: Vec6<R>,
+    inertia: Inertia<R>,
+    b_w: Mat3<R>,
+    b_f: Vec3<R>,
 }
 
-impl Workspace {
-    pub fn new(n: usize) -> Workspace {
+impl<R: Real> Workspace<R> {
+    pub fn new(n: usize) -> Workspace<R> {
         Workspace {
             links: vec![LinkScratch::default(); n],
-            mat: vec![0.0; n * n],
+            mat: vec![R::zero(); n * n],
         }
     }
 
@@ -218,25 +222,20 @@ impl<'a> Dynamics<'a> {
     /// The forward pass shared by all algorithms: each joint's axis and each link's inertia
     /// (and velocity, given `qd`) in base coordinates.
     #[inline(always)]
-    fn sweep(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        qd: Option<&[f64]>,
-    ) -> crate::spatial::Transform {
+    fn sweep<R: Real>(&self, ws: &mut Workspace<R>, q: &[R], qd: Option<&[R]>) -> Transform<R> {
         let n = self.n();
         assert!(
             q.len() == n && ws.joints() == n,
             "q and the workspace must fit the chain"
         );
-        let mut t = *self.chain.base();
-        let mut v = [0.0; 6];
+        let mut t = Transform::splat(self.chain.base());
+        let mut v = [R::zero(); 6];
         for i in 0..n {
             t = self.chain.moved(i, &t, q[i]);
             let z = t.z_axis();
             let s = match self.chain.joints()[i].kind {
                 JointKind::Revolute => join(z, cross(t.p, z)),
-                JointKind::Prismatic => join([0.0; 3], z),
+                JointKind::Prismatic => join([R::zero(); 3], z),
             };
             ws.links[i].axis = s;
             ws.links[i].inertia = Inertia::of(&self.bodies[i], &t);
@@ -250,16 +249,18 @@ impl<'a> Dynamics<'a> {
 
     /// Joint-side friction `B q̇ + Tc sign(q̇)` of joint `i`.
     #[inline(always)]
-    fn friction(&self, i: usize, qd: f64) -> f64 {
+    fn friction<R: Real>(&self, i: usize, qd: R) -> R {
         let b = &self.bodies[i];
-        let sign = if qd > 0.0 {
-            1.0
-        } else if qd < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        b.viscous * qd + b.coulomb * sign
+        let sign = qd.map(|x| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        });
+        qd * b.viscous + sign * b.coulomb
     }
 
     /// Kinetic energy `½ q̇ᵀ D q̇`, the rotors' included.

@@ -1,8 +1,9 @@
 //! The recursive Newton–Euler algorithm in base coordinates.
 
 use super::{add6, bottom, dot6, join, mat3_apply, top, Dynamics, Vec6, Workspace};
+use crate::lanes::{splat, splat3x3, Real};
 use crate::model::JointKind;
-use crate::spatial::{add, cross, scale, sub, Vec3};
+use crate::spatial::{add, cross, scale, sub, Transform, Vec3};
 
 impl Dynamics<'_> {
     /// `τ = D q̈ + C q̇ + g + τ_f + Jᵀ F` into `out[..n]`: the joint torques (forces, for
@@ -17,17 +18,19 @@ impl Dynamics<'_> {
     /// style, which is cheaper than applying its spatial inertia: `F = m a_c`,
     /// `a_c = v̇ + ω̇ × c + ω × (v + ω × c)`, `n = I ω̇ + ω × I ω + c × F`. The backward pass
     /// sums the forces from the tip, frame to frame.
+    ///
+    /// Generic over [`Real`]: on lanes, the same for several configurations at once.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
-    pub fn inverse_dynamics(
+    #[inline(always)]
+    pub fn inverse_dynamics<R: Real>(
         &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
+        ws: &mut Workspace<R>,
+        q: &[R],
+        qd: &[R],
+        qdd: &[R],
         gravity: Vec3,
-        wrench: Option<&[f64; 6]>,
-        out: &mut [f64],
+        wrench: Option<&[R; 6]>,
+        out: &mut [R],
     ) {
         let n = self.n();
         assert!(
@@ -35,8 +38,8 @@ impl Dynamics<'_> {
             "q, q̇, q̈ and the workspace must fit the chain"
         );
         let joints = self.chain.joints();
-        let (mut w, mut v, mut wd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-        let mut vd = self.chain.base().rotate_inv(scale(gravity, -1.0));
+        let (mut w, mut v, mut wd) = ([R::zero(); 3], [R::zero(); 3], [R::zero(); 3]);
+        let mut vd = splat(self.chain.base().rotate_inv(scale(gravity, -1.0)));
         for (i, b) in self.bodies.iter().enumerate() {
             let x = self.chain.local(i, q[i]);
             // Into frame i: ω' = Rᵀ ω, v' = Rᵀ (v + ω × p).
@@ -52,27 +55,29 @@ impl Dynamics<'_> {
                 v[2] += u;
             } else {
                 wd = add(wd, [u * w[1], -u * w[0], qdd[i]]);
-                vd = add(vd, [u * v[1], -u * v[0], 0.0]);
+                vd = add(vd, [u * v[1], -u * v[0], R::zero()]);
                 w[2] += u;
             }
-            let c = b.com;
+            let c = splat(b.com);
             let vc = add(v, cross(w, c));
             let ac = add(add(vd, cross(wd, c)), cross(w, vc));
-            let f = scale(ac, b.mass);
-            let (iw, ia) = (mat3_apply(&b.inertia, w), mat3_apply(&b.inertia, wd));
+            let f = scale(ac, R::splat(b.mass));
+            let inertia = splat3x3(&b.inertia);
+            let (iw, ia) = (mat3_apply(&inertia, w), mat3_apply(&inertia, wd));
             let l = &mut ws.links[i];
             l.local = x;
             l.force = join(add(add(ia, cross(w, iw)), cross(c, f)), f);
         }
-        let mut f: Vec6 = match wrench {
+        let mut f: Vec6<R> = match wrench {
             Some(wr) if n > 0 => {
                 // The wrench about the last moving frame's origin, in its coordinates.
-                let t = (0..n).fold(*self.chain.base(), |t, i| self.chain.moved(i, &t, q[i]));
-                let p = sub(t.compose(self.chain.last_step()).p, t.p);
+                let base = Transform::splat(self.chain.base());
+                let t = (0..n).fold(base, |t, i| self.chain.moved(i, &t, q[i]));
+                let p = sub(t.compose(&Transform::splat(self.chain.last_step())).p, t.p);
                 let (lin, ang) = ([wr[0], wr[1], wr[2]], [wr[3], wr[4], wr[5]]);
                 join(t.rotate_inv(add(ang, cross(p, lin))), t.rotate_inv(lin))
             }
-            _ => [0.0; 6],
+            _ => [R::zero(); 6],
         };
         for i in (0..n).rev() {
             let l = &ws.links[i];
@@ -81,7 +86,7 @@ impl Dynamics<'_> {
                 JointKind::Revolute => f[2],
                 JointKind::Prismatic => f[5],
             };
-            out[i] = along + self.bodies[i].armature * qdd[i] + self.friction(i, qd[i]);
+            out[i] = along + qdd[i] * self.bodies[i].armature + self.friction(i, qd[i]);
             // Into frame i − 1: f' = R f, n' = R n + p × f'.
             let x = &l.local;
             let lin = x.rotate(bottom(&f));
@@ -91,22 +96,29 @@ impl Dynamics<'_> {
 
     /// `g(q)`: the torques that hold the arm still under `gravity`, into `out[..n]`. Only the
     /// centres of mass are needed: link `b` needs the force `(−m_b c_b × g, −m_b g)`.
-    pub fn gravity_torque(&self, ws: &mut Workspace, q: &[f64], gravity: Vec3, out: &mut [f64]) {
+    #[inline(always)]
+    pub fn gravity_torque<R: Real>(
+        &self,
+        ws: &mut Workspace<R>,
+        q: &[R],
+        gravity: Vec3,
+        out: &mut [R],
+    ) {
         let n = self.n();
         assert_eq!(q.len(), n, "q must have one value per joint");
-        let mut t = *self.chain.base();
+        let mut t = Transform::splat(self.chain.base());
         for (i, b) in self.bodies.iter().enumerate() {
             t = self.chain.moved(i, &t, q[i]);
             let z = t.z_axis();
             ws.links[i].axis = match self.chain.joints()[i].kind {
                 JointKind::Revolute => join(z, cross(t.p, z)),
-                JointKind::Prismatic => join([0.0; 3], z),
+                JointKind::Prismatic => join([R::zero(); 3], z),
             };
-            let c = add(t.rotate(b.com), t.p);
-            let mg = scale(gravity, -b.mass);
+            let c = add(t.rotate(splat(b.com)), t.p);
+            let mg = splat(scale(gravity, -b.mass));
             ws.links[i].force = join(cross(c, mg), mg);
         }
-        let mut f = [0.0; 6];
+        let mut f = [R::zero(); 6];
         for i in (0..n).rev() {
             f = add6(&f, &ws.links[i].force);
             out[i] = dot6(&ws.links[i].axis, &f);

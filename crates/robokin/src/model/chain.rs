@@ -1,5 +1,6 @@
 use super::inertial::{Body, LinkInertia, Mat3};
 use super::ModelError;
+use crate::lanes::Real;
 use crate::spatial::{Transform, Vec3, RIGID_TOL};
 
 /// How a joint moves along its local z axis.
@@ -268,11 +269,11 @@ impl Chain {
 
     /// Joint `i`'s moving frame, given joint `i − 1`'s (or the base frame for `i = 0`).
     #[inline(always)]
-    pub fn moved(&self, i: usize, parent: &Transform, q: f64) -> Transform {
+    pub fn moved<R: Real>(&self, i: usize, parent: &Transform<R>, q: R) -> Transform<R> {
         let j = &self.joints[i];
         let at = match &self.steps[i] {
             Step::Dh { a, ca, sa, d } => parent.then_dh(*a, *ca, *sa, *d),
-            Step::General(t) => parent.compose(t),
+            Step::General(t) => parent.compose(&Transform::splat(t)),
         };
         match j.kind {
             JointKind::Revolute => at.then_rot_z(q + j.offset),
@@ -283,29 +284,36 @@ impl Chain {
     /// Joint `i`'s moving frame in joint `i − 1`'s (or the base's) coordinates: the factor
     /// [`Chain::moved`] multiplies by, for algorithms that work in each link's own frame.
     #[inline(always)]
-    pub fn local(&self, i: usize, q: f64) -> Local {
+    pub fn local<R: Real>(&self, i: usize, q: R) -> Local<R> {
         let j = &self.joints[i];
         let x = q + j.offset;
         match (&self.steps[i], j.kind) {
             (Step::Dh { a, ca, sa, d }, JointKind::Revolute) => {
-                let (s, c) = crate::spatial::sin_cos(x);
+                let (s, c) = Real::sin_cos(x);
                 Local::Dh {
                     c,
                     s,
                     ca: *ca,
                     sa: *sa,
-                    p: [*a, -sa * d, ca * d],
+                    p: [R::splat(*a), R::splat(-sa * d), R::splat(ca * d)],
                 }
             }
-            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => Local::Dh {
-                c: 1.0,
-                s: 0.0,
-                ca: *ca,
-                sa: *sa,
-                p: [*a, -sa * (d + x), ca * (d + x)],
-            },
-            (Step::General(t), JointKind::Revolute) => Local::General(t.then_rot_z(x)),
-            (Step::General(t), JointKind::Prismatic) => Local::General(t.then_trans_z(x)),
+            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => {
+                let dx = x + *d;
+                Local::Dh {
+                    c: R::splat(1.0),
+                    s: R::zero(),
+                    ca: *ca,
+                    sa: *sa,
+                    p: [R::splat(*a), dx * -sa, dx * *ca],
+                }
+            }
+            (Step::General(t), JointKind::Revolute) => {
+                Local::General(Transform::splat(t).then_rot_z(x))
+            }
+            (Step::General(t), JointKind::Prismatic) => {
+                Local::General(Transform::splat(t).then_trans_z(x))
+            }
         }
     }
 
@@ -342,28 +350,29 @@ impl Chain {
 /// `Tx(a) Rx(α) Tz(d)` the rotation is `Rx(α) Rz(θ)`, which turns a vector in 12 operations
 /// instead of a general product's 15.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Local {
-    /// `R = Rx(α) Rz(θ)` with `c, s = cos θ, sin θ`, `ca, sa = cos α, sin α`; origin `p`.
+pub enum Local<R = f64> {
+    /// `R = Rx(α) Rz(θ)` with `c, s = cos θ, sin θ`, `ca, sa = cos α, sin α` (the chain's, the
+    /// same in every lane); origin `p`.
     Dh {
-        c: f64,
-        s: f64,
+        c: R,
+        s: R,
         ca: f64,
         sa: f64,
-        p: Vec3,
+        p: Vec3<R>,
     },
-    General(Transform),
+    General(Transform<R>),
 }
 
-impl Default for Local {
+impl<R: Real> Default for Local<R> {
     fn default() -> Self {
-        Local::General(Transform::IDENTITY)
+        Local::General(Transform::splat(&Transform::IDENTITY))
     }
 }
 
-impl Local {
+impl<R: Real> Local<R> {
     /// The frame's origin in the parent's coordinates.
     #[inline(always)]
-    pub fn p(&self) -> Vec3 {
+    pub fn p(&self) -> Vec3<R> {
         match self {
             Local::Dh { p, .. } => *p,
             Local::General(t) => t.p,
@@ -372,11 +381,11 @@ impl Local {
 
     /// `R v`: a vector of this frame in the parent's coordinates.
     #[inline(always)]
-    pub fn rotate(&self, v: Vec3) -> Vec3 {
-        match self {
+    pub fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
+        match *self {
             Local::Dh { c, s, ca, sa, .. } => {
                 let (x, y) = (c * v[0] - s * v[1], s * v[0] + c * v[1]);
-                [x, ca * y - sa * v[2], sa * y + ca * v[2]]
+                [x, y * ca - v[2] * sa, y * sa + v[2] * ca]
             }
             Local::General(t) => t.rotate(v),
         }
@@ -384,10 +393,10 @@ impl Local {
 
     /// `Rᵀ v`: a vector of the parent in this frame's coordinates.
     #[inline(always)]
-    pub fn rotate_inv(&self, v: Vec3) -> Vec3 {
-        match self {
+    pub fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
+        match *self {
             Local::Dh { c, s, ca, sa, .. } => {
-                let (y, z) = (ca * v[1] + sa * v[2], ca * v[2] - sa * v[1]);
+                let (y, z) = (v[1] * ca + v[2] * sa, v[2] * ca - v[1] * sa);
                 [c * v[0] + s * y, c * y - s * v[0], z]
             }
             Local::General(t) => t.rotate_inv(v),
