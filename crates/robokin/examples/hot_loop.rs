@@ -1,8 +1,10 @@
 //! A fixed workload for instruction counting, which, unlike timing, is repeatable on a busy
 //! machine: `valgrind --tool=callgrind target/release/examples/hot_loop fk 20000` (or
 //! `jacobian`, `ik_all` (the poses of the configurations, computed before the loop), and on
-//! the UR5 with inertias `rnea`, `crba`, `coriolis`, `aba`). Runs the UR5 kernel on `count`
-//! pseudo-random configurations and prints a checksum.
+//! the UR5 with inertias `rnea`, `crba`, `coriolis`, `aba`, one configuration a call, or
+//! `rnea-lanes`, `crba-lanes`, `coriolis-lanes`, `aba-lanes`, the whole batch in one call of the
+//! lane driver). Runs the UR5 kernel on `count` pseudo-random configurations and prints a
+//! checksum.
 
 use robokin::dynamics::{Dynamics, Workspace};
 use robokin::ik::analytic::{Analytic, Options, Solutions};
@@ -41,6 +43,34 @@ fn main() {
             solver.solve(t, Options::default(), &mut sols);
             checksum += sols.as_slice().iter().map(|s| s.q[0]).sum::<f64>();
         }
+        println!("{what} x {count}: checksum {checksum}");
+        return;
+    }
+    if let Some(kernel) = what.strip_suffix("-lanes") {
+        let (qd, qdd) = (qd.repeat(count), qdd.repeat(count));
+        let mut out = vec![0.0; 36 * count];
+        // The values per configuration, and the one summed (as the modes below sum).
+        let (stride, at) = match kernel {
+            "rnea" => {
+                dynamics.inverse_dynamics_batch(&q, &qd, &qdd, g, None, &mut out);
+                (6, 1)
+            }
+            "crba" => {
+                dynamics.mass_matrix_batch(&q, &mut out);
+                (36, 7)
+            }
+            "coriolis" => {
+                dynamics.coriolis_matrix_batch(&q, &qd, &mut out);
+                (36, 7)
+            }
+            "aba" => {
+                let ok = dynamics.forward_dynamics_batch(&q, &qd, &qdd, g, &mut out);
+                assert!(ok.is_ok(), "the UR5's mass matrix is regular");
+                (6, 1)
+            }
+            _ => panic!("no lane mode {what}"),
+        };
+        checksum = out.chunks(stride).take(count).map(|o| o[at]).sum();
         println!("{what} x {count}: checksum {checksum}");
         return;
     }

@@ -24,7 +24,11 @@
 //! origin, in base coordinates: the torques that balance it are `Jᵀ F`, as in
 //! [`crate::kinematics::joint_torques_into`]. Nothing here allocates: scratch lives in a
 //! [`Workspace`].
+//!
+//! The kernels are generic over [`crate::lanes::Real`]: the `*_batch` functions run them on
+//! four configurations at a time in SIMD lanes, bit for bit what each gives alone.
 
+mod batched;
 mod coriolis;
 mod crba;
 mod rnea;

@@ -1,0 +1,240 @@
+//! The dynamics of many configurations, four at a time in SIMD lanes ([`F64x4`]): each group
+//! of four is gathered into lanes, run through the same generic kernel as one configuration,
+//! and scattered back; a last group of fewer runs one by one. The lanes give each
+//! configuration exactly what the one-configuration kernel gives it.
+//!
+//! On x86-64 processors with AVX2 (checked at run time) the group runs in a copy compiled for
+//! AVX2, whose 256-bit registers hold all four lanes; elsewhere in baseline SSE2, two lanes a
+//! register. Neither fuses multiplies and adds, so both give the same bits.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::{Dynamics, Workspace};
+use crate::batch::for_each_group;
+use crate::lanes::{F64x4, Real};
+use crate::spatial::Vec3;
+
+/// Configurations a group.
+const LANES: usize = 4;
+
+/// Per worker: the workspaces, inputs and outputs of a group and of one configuration.
+struct Scratch {
+    lanes: Workspace<F64x4>,
+    one: Workspace<f64>,
+    x: Vec<F64x4>,
+    x1: Vec<f64>,
+    out: Vec<F64x4>,
+}
+
+/// The inputs of a batch: per input its values and how many there are per configuration.
+type Inputs<'a> = [(&'a [f64], usize)];
+
+/// A kernel over the inputs of a batch.
+struct Batch<'a> {
+    dy: &'a Dynamics<'a>,
+    kernel: Kernel,
+    ins: &'a Inputs<'a>,
+}
+
+impl Batch<'_> {
+    /// Gathers configurations `k..k + LANES` into lanes, runs the kernel, scatters the results
+    /// (`stride` per configuration) into `out`. Returns the lanes that failed.
+    #[inline(always)]
+    fn group(&self, k: usize, s: &mut Scratch, out: &mut [f64]) -> u32 {
+        let mut at = 0;
+        for &(data, width) in self.ins {
+            for j in 0..width {
+                s.x[at + j] = F64x4(std::array::from_fn(|l| data[(k + l) * width + j]));
+            }
+            at += width;
+        }
+        let failed = self.kernel.run(self.dy, &mut s.lanes, &s.x, &mut s.out);
+        let stride = s.out.len();
+        for (j, v) in s.out.iter().enumerate() {
+            for (l, x) in v.0.iter().enumerate() {
+                out[l * stride + j] = *x;
+            }
+        }
+        failed
+    }
+
+    /// [`Batch::group`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// Only on a processor with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn group_avx2(&self, k: usize, s: &mut Scratch, out: &mut [f64]) -> u32 {
+        self.group(k, s, out)
+    }
+
+    /// [`Batch::group`] in the best copy for this processor.
+    #[inline(always)]
+    fn group_dispatch(&self, k: usize, s: &mut Scratch, out: &mut [f64]) -> u32 {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, just checked.
+            return unsafe { self.group_avx2(k, s, out) };
+        }
+        self.group(k, s, out)
+    }
+
+    /// Configuration `k` alone into `out`. Returns 1 if it failed.
+    fn one(&self, k: usize, s: &mut Scratch, out: &mut [f64]) -> u32 {
+        let mut at = 0;
+        for &(data, w) in self.ins {
+            s.x1[at..at + w].copy_from_slice(&data[k * w..(k + 1) * w]);
+            at += w;
+        }
+        self.kernel.run(self.dy, &mut s.one, &s.x1, out)
+    }
+}
+
+impl Dynamics<'_> {
+    /// Runs `kernel` on every configuration of `ins` (which all hold `count` of them) into
+    /// `out` (`stride` values each), in groups of [`LANES`] and in parallel for large batches.
+    /// Returns the first configuration for which it failed (its values NaN), if any.
+    fn run_batch(
+        &self,
+        kernel: Kernel,
+        ins: &Inputs<'_>,
+        out: &mut [f64],
+        stride: usize,
+    ) -> Option<usize> {
+        let (n, width) = (self.n(), ins.iter().map(|i| i.1).sum::<usize>());
+        let count = ins[0].0.len() / ins[0].1.max(1);
+        assert!(
+            ins.iter().all(|(d, w)| d.len() == count * w) && out.len() >= count * stride,
+            "the inputs and the output must hold the same number of configurations"
+        );
+        let batch = Batch {
+            dy: self,
+            kernel,
+            ins,
+        };
+        let first_failed = AtomicUsize::new(usize::MAX);
+        let init = || Scratch {
+            lanes: Workspace::new(n),
+            one: Workspace::new(n),
+            x: vec![F64x4::default(); width],
+            x1: vec![0.0; width],
+            out: vec![F64x4::default(); stride],
+        };
+        for_each_group(count, out, stride, LANES, init, |s, k, m, o| {
+            let failed = if m == LANES {
+                batch.group_dispatch(k, s, o)
+            } else {
+                let tail = o.chunks_mut(stride).enumerate();
+                tail.fold(0, |failed, (l, o1)| failed | batch.one(k + l, s, o1) << l)
+            };
+            if failed != 0 {
+                first_failed.fetch_min(k + failed.trailing_zeros() as usize, Ordering::Relaxed);
+                for (l, o1) in o.chunks_mut(stride).enumerate() {
+                    if failed >> l & 1 == 1 {
+                        o1.fill(f64::NAN);
+                    }
+                }
+            }
+        });
+        match first_failed.into_inner() {
+            usize::MAX => None,
+            k => Some(k),
+        }
+    }
+
+    /// [`Dynamics::inverse_dynamics`] of every configuration: `q`, `qd`, `qdd` hold `n` values
+    /// each, `wrench` (if given) 6, `out` `n`.
+    pub fn inverse_dynamics_batch(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        gravity: Vec3,
+        wrench: Option<&[f64]>,
+        out: &mut [f64],
+    ) {
+        let n = self.n();
+        let kernel = Kernel::Rnea {
+            gravity,
+            wrench: wrench.is_some(),
+        };
+        let mut ins = vec![(q, n), (qd, n), (qdd, n)];
+        ins.extend(wrench.map(|w| (w, 6)));
+        self.run_batch(kernel, &ins, out, n);
+    }
+
+    /// [`Dynamics::mass_matrix`] of every configuration (`n` values each in `q`, `n²` out).
+    pub fn mass_matrix_batch(&self, q: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        self.run_batch(Kernel::Crba, &[(q, n)], out, n * n);
+    }
+
+    /// [`Dynamics::coriolis_matrix`] of every configuration (`n` values each in `q` and `qd`,
+    /// `n²` out).
+    pub fn coriolis_matrix_batch(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        self.run_batch(Kernel::Coriolis, &[(q, n), (qd, n)], out, n * n);
+    }
+
+    /// [`Dynamics::gravity_torque`] of every configuration (`n` values each in `q` and out).
+    pub fn gravity_torque_batch(&self, q: &[f64], gravity: Vec3, out: &mut [f64]) {
+        let n = self.n();
+        self.run_batch(Kernel::Gravity { gravity }, &[(q, n)], out, n);
+    }
+
+    /// [`Dynamics::forward_dynamics`] of every configuration (`n` values each in `q`, `qd`,
+    /// `tau` and out). Fails with the first configuration whose mass matrix is singular (the
+    /// values of each such configuration are NaN, the others computed).
+    pub fn forward_dynamics_batch(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        gravity: Vec3,
+        out: &mut [f64],
+    ) -> Result<(), usize> {
+        let n = self.n();
+        let ins = [(q, n), (qd, n), (tau, n)];
+        match self.run_batch(Kernel::Aba { gravity }, &ins, out, n) {
+            None => Ok(()),
+            Some(k) => Err(k),
+        }
+    }
+}
+
+/// The kernels a batch can run, with their constant arguments.
+#[derive(Clone, Copy)]
+enum Kernel {
+    Rnea { gravity: Vec3, wrench: bool },
+    Crba,
+    Coriolis,
+    Gravity { gravity: Vec3 },
+    Aba { gravity: Vec3 },
+}
+
+impl Kernel {
+    /// The kernel on `R`'s lanes: `x` holds each input of the configurations (q, then q̇, ...)
+    /// one after the other, `out` the results. Returns the lanes that failed (bit `l` for
+    /// lane `l`).
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics<'_>, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        let n = dy.n();
+        let (q, x) = x.split_at(n);
+        match self {
+            Kernel::Rnea { gravity, wrench } => {
+                let (qd, x) = x.split_at(n);
+                let (qdd, x) = x.split_at(n);
+                let wrench = if wrench { x.first_chunk() } else { None };
+                dy.inverse_dynamics(ws, q, qd, qdd, gravity, wrench, out);
+            }
+            Kernel::Crba => dy.mass_matrix(ws, q, out),
+            Kernel::Coriolis => dy.coriolis_matrix(ws, q, x, out),
+            Kernel::Gravity { gravity } => dy.gravity_torque(ws, q, gravity, out),
+            Kernel::Aba { gravity } => {
+                let (qd, tau) = x.split_at(n);
+                return dy.forward_dynamics_lanes(ws, q, qd, tau, gravity, out);
+            }
+        }
+        0
+    }
+}
