@@ -12,8 +12,8 @@ use robokin::dynamics::{rk4, Dynamics, SimulateError, Workspace};
 use robokin::model::{Drive, LinkInertia, Mat3};
 
 use super::{
-    batch, index_str, input_error, internal_error, no_panic, output, robokin_error, shape_str, Arr,
-    PyChain,
+    batch, filled, index_str, input_error, internal_error, no_panic, output, robokin_error,
+    shape_str, Arr, PyChain,
 };
 
 /// One link's inertial data as Python hands it over:
@@ -90,9 +90,13 @@ impl Drop for Scratch {
 /// functions of `q` alone).
 type Kernel<'a> = dyn Fn(&Dynamics<'_>, &mut Workspace, &[f64], &[f64], &mut [f64]) + Sync + 'a;
 
+/// The same kernel over a whole batch, by the core's lane driver: `f(dynamics, q, qd, out)`
+/// (`qd` empty for the functions of `q` alone).
+type BatchKernel<'a> = dyn Fn(&Dynamics<'_>, &[f64], &[f64], &mut [f64]) + Sync + 'a;
+
 impl PyChain {
     /// A new array of shape `(..., *tail)` filled by `f` for every configuration of `q` (and
-    /// of its paired `qd`, if given).
+    /// of its paired `qd`, if given); by `lanes`, if given, for a batch.
     fn per_config<'py>(
         &self,
         py: Python<'py>,
@@ -100,6 +104,7 @@ impl PyChain {
         qd: Option<&Bound<'py, PyAny>>,
         tail: &[usize],
         f: &Kernel<'_>,
+        lanes: Option<&BatchKernel<'_>>,
     ) -> PyResult<Arr<'py>> {
         let dy = self.dynamics(py)?;
         let c = self.q(q)?;
@@ -109,6 +114,11 @@ impl PyChain {
             None => None,
         };
         let qds = qd.as_ref().map(|d| &*d.data);
+        if let (Some(lanes), false) = (lanes, c.leading.is_empty()) {
+            let q = &*c.data;
+            let qd = qds.unwrap_or(&[]);
+            return Ok(filled(py, &c, tail, |out| lanes(&dy, q, qd, out))?.0);
+        }
         batch(
             py,
             &c,
@@ -184,6 +194,11 @@ impl PyChain {
             _ => None,
         };
         let (qds, qdds, ws) = (&*qd.data, &*qdd.data, w.as_ref().map(|w| &*w.data));
+        if !c.leading.is_empty() {
+            let q = &*c.data;
+            let work = |out: &mut [f64]| dy.inverse_dynamics_batch(q, qds, qdds, gravity, ws, out);
+            return Ok(filled(py, &c, &[n], work)?.0);
+        }
         batch(
             py,
             &c,
@@ -212,9 +227,14 @@ impl PyChain {
     /// The mass matrix D(q), shape (..., n, n).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
         let n = self.chain.n();
-        self.per_config(py, q, None, &[n, n], &|dy, ws, q, _, o| {
-            dy.mass_matrix(ws, q, o)
-        })
+        self.per_config(
+            py,
+            q,
+            None,
+            &[n, n],
+            &|dy, ws, q, _, o| dy.mass_matrix(ws, q, o),
+            Some(&|dy, q, _, o| dy.mass_matrix_batch(q, o)),
+        )
     }
 
     /// The Coriolis matrix C(q, q̇) (Christoffel form), shape (..., n, n).
@@ -225,9 +245,14 @@ impl PyChain {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
         let n = self.chain.n();
-        self.per_config(py, q, Some(qd), &[n, n], &|dy, ws, q, qd, o| {
-            dy.coriolis_matrix(ws, q, qd, o)
-        })
+        self.per_config(
+            py,
+            q,
+            Some(qd),
+            &[n, n],
+            &|dy, ws, q, qd, o| dy.coriolis_matrix(ws, q, qd, o),
+            Some(&|dy, q, qd, o| dy.coriolis_matrix_batch(q, qd, o)),
+        )
     }
 
     /// g(q), shape (..., n).
@@ -238,9 +263,14 @@ impl PyChain {
         gravity: [f64; 3],
     ) -> PyResult<Arr<'py>> {
         let n = self.chain.n();
-        self.per_config(py, q, None, &[n], &|dy, ws, q, _, o| {
-            dy.gravity_torque(ws, q, gravity, o)
-        })
+        self.per_config(
+            py,
+            q,
+            None,
+            &[n],
+            &|dy, ws, q, _, o| dy.gravity_torque(ws, q, gravity, o),
+            Some(&|dy, q, _, o| dy.gravity_torque_batch(q, gravity, o)),
+        )
     }
 
     /// q̈ = D⁻¹ (τ − C q̇ − g − τ_f), shape (..., n).
@@ -258,6 +288,14 @@ impl PyChain {
         let qd = self.paired(&c, qd, "qd", n, self.what())?;
         let tau = self.paired(&c, tau, "tau", n, self.what())?;
         let (qds, taus) = (&*qd.data, &*tau.data);
+        if !c.leading.is_empty() {
+            let q = &*c.data;
+            let work = |out: &mut [f64]| dy.forward_dynamics_batch(q, qds, taus, gravity, out);
+            let (out, solved) = filled(py, &c, &[n], work)?;
+            return solved
+                .map(|()| out)
+                .map_err(|k| singular_error(py, &c.leading, k));
+        }
         let bad = AtomicUsize::new(usize::MAX);
         let out = batch(
             py,
@@ -295,9 +333,14 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        self.per_config(py, q, Some(qd), &[], &|dy, ws, q, qd, o| {
-            o[0] = dy.kinetic_energy(ws, q, qd)
-        })
+        self.per_config(
+            py,
+            q,
+            Some(qd),
+            &[],
+            &|dy, ws, q, qd, o| o[0] = dy.kinetic_energy(ws, q, qd),
+            None,
+        )
     }
 
     /// −Σ m_i gᵀ c_i, shape (...).
@@ -307,9 +350,14 @@ impl PyChain {
         q: &Bound<'py, PyAny>,
         gravity: [f64; 3],
     ) -> PyResult<Arr<'py>> {
-        self.per_config(py, q, None, &[], &|dy, _, q, _, o| {
-            o[0] = dy.potential_energy(q, gravity)
-        })
+        self.per_config(
+            py,
+            q,
+            None,
+            &[],
+            &|dy, _, q, _, o| o[0] = dy.potential_energy(q, gravity),
+            None,
+        )
     }
 
     /// RK4 from (q0, qd0) over t_span in steps of dt under `tau`: an array (n,) held constant

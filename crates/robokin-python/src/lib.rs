@@ -259,17 +259,31 @@ where
     I: Fn() -> S + Sync + Send,
     F: Fn(&mut S, usize, &[f64], &mut [f64]) + Sync + Send,
 {
-    let (arr, out) = output(py, &c.leading, tail);
     let stride = tail.iter().product();
     let (count, q) = (c.count, &*c.data);
-    let work = || for_each_config(count, out, stride, init, |s, k, o| f(s, k, q, o));
-    if count >= GIL_FREE_MIN {
+    let (arr, ()) = filled(py, c, tail, |out| {
+        for_each_config(count, out, stride, init, |s, k, o| f(s, k, q, o))
+    })?;
+    Ok(arr)
+}
+
+/// A new array of shape `leading + tail` filled by `work(out)` (a batch of the core), under
+/// `no_panic` and without the GIL from `GIL_FREE_MIN` configurations on.
+fn filled<'py, T: Send>(
+    py: Python<'py>,
+    c: &Configs<'_>,
+    tail: &[usize],
+    work: impl FnOnce(&mut [f64]) -> T + Send,
+) -> PyResult<(Arr<'py>, T)> {
+    let (arr, out) = output(py, &c.leading, tail);
+    let work = || work(out);
+    let result = if c.count >= GIL_FREE_MIN {
         py.detach(|| no_panic(work))
     } else {
         no_panic(work)
     }
     .map_err(|msg| internal_error(py, msg))?;
-    Ok(arr)
+    Ok((arr, result))
 }
 
 /// Runs `work`, turning a panic (a bug in robokin) into its message instead of unwinding
