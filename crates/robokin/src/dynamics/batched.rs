@@ -238,3 +238,85 @@ impl Kernel {
         0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Drive, LinkInertia};
+    use crate::{chain_from_dh, Convention, DhRow, JointKind, Transform};
+
+    /// The baseline copy of a group, which a processor with AVX2 never runs in a batch, gives
+    /// the bits of the AVX2 copy and of one configuration at a time.
+    #[test]
+    fn both_copies_of_a_group_equal_single_configurations() {
+        let row = |kind, a: f64, alpha: f64| DhRow {
+            kind: Some(kind),
+            theta: 0.3,
+            d: 0.2,
+            a,
+            alpha,
+            limits: None,
+            name: String::new(),
+        };
+        let rows = [
+            row(JointKind::Revolute, 0.4, 1.2),
+            row(JointKind::Prismatic, 0.1, -0.7),
+            row(JointKind::Revolute, 0.3, 0.0),
+        ];
+        let link = |m: f64| LinkInertia {
+            mass: Some(m),
+            com: Some([0.1, -0.05, 0.2]),
+            inertia: Some([[0.02, 0.001, 0.0], [0.001, 0.03, 0.0], [0.0, 0.0, 0.025]]),
+            drive: Drive {
+                coulomb: 0.5,
+                viscous: 0.2,
+                ..Drive::default()
+            },
+        };
+        let id = Transform::IDENTITY;
+        let chain = chain_from_dh(&rows, Convention::Modified, id, id)
+            .and_then(|c| c.with_inertias(vec![link(2.0), link(1.0), link(0.5)]))
+            .unwrap();
+        let dy = Dynamics::new(&chain).unwrap();
+        let q: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).sin() * 2.0).collect();
+        let qd: Vec<f64> = (0..12).map(|i| [0.0, 1.5, -0.8][i % 3]).collect();
+        let ins = [(&q[..], 3), (&qd[..], 3), (&q[..], 3)];
+        let g = [1.0, 0.0, -9.81];
+        for (kernel, stride) in [
+            (
+                Kernel::Rnea {
+                    gravity: g,
+                    wrench: false,
+                },
+                3,
+            ),
+            (Kernel::Crba, 9),
+            (Kernel::Coriolis, 9),
+            (Kernel::Gravity { gravity: g }, 3),
+            (Kernel::Aba { gravity: g }, 3),
+        ] {
+            let batch = Batch {
+                dy: &dy,
+                kernel,
+                ins: &ins,
+            };
+            let mut s = Scratch {
+                lanes: Workspace::new(3),
+                one: Workspace::new(3),
+                x: vec![F64x4::default(); 9],
+                x1: vec![0.0; 9],
+                out: vec![F64x4::default(); stride],
+            };
+            let (mut base, mut best, mut one) = ([f64::NAN; 36], [f64::NAN; 36], [f64::NAN; 36]);
+            assert_eq!(batch.group(0, &mut s, &mut base[..4 * stride]), 0);
+            assert_eq!(batch.group_dispatch(0, &mut s, &mut best[..4 * stride]), 0);
+            for (k, o) in one[..4 * stride].chunks_mut(stride).enumerate() {
+                assert_eq!(batch.one(k, &mut s, o), 0);
+            }
+            let bits = |x: &[f64; 36]| x.map(f64::to_bits);
+            assert_eq!(bits(&base), bits(&one), "{stride}");
+            assert_eq!(bits(&best), bits(&one), "{stride}");
+            assert!(one[..4 * stride].iter().all(|x| x.is_finite()));
+        }
+    }
+}
