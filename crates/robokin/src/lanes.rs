@@ -106,7 +106,8 @@ pub struct F64x4(pub [f64; 4]);
 impl F64x4 {
     #[inline(always)]
     fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-        F64x4(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+        let (a, b) = (self.0, o.0);
+        F64x4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
     }
 }
 
@@ -172,12 +173,19 @@ impl Real for F64x4 {
 
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> F64x4 {
-        F64x4(self.0.map(f))
+        let a = self.0;
+        F64x4([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
     }
 
     #[inline(always)]
     fn map3(a: F64x4, b: F64x4, c: F64x4, f: impl Fn(f64, f64, f64) -> f64) -> F64x4 {
-        F64x4(std::array::from_fn(|l| f(a.0[l], b.0[l], c.0[l])))
+        let (a, b, c) = (a.0, b.0, c.0);
+        F64x4([
+            f(a[0], b[0], c[0]),
+            f(a[1], b[1], c[1]),
+            f(a[2], b[2], c[2]),
+            f(a[3], b[3], c[3]),
+        ])
     }
 
     #[inline(always)]
@@ -205,13 +213,17 @@ impl Real for F64x4 {
 /// `v` in every lane.
 #[inline(always)]
 pub fn splat<R: Real, const N: usize>(v: [f64; N]) -> [R; N] {
-    v.map(R::splat)
+    let mut out = [R::zero(); N];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = R::splat(x);
+    }
+    out
 }
 
 /// The 3 × 3 matrix `m` in every lane.
 #[inline(always)]
 pub fn splat3x3<R: Real>(m: &[[f64; 3]; 3]) -> [[R; 3]; 3] {
-    m.map(splat)
+    [splat(m[0]), splat(m[1]), splat(m[2])]
 }
 
 #[cfg(test)]

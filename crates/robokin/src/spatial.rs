@@ -301,7 +301,7 @@ impl<R: Real> Transform<R> {
     #[inline(always)]
     pub fn splat(t: &Transform) -> Transform<R> {
         Transform {
-            r: t.r.map(splat),
+            r: [splat(t.r[0]), splat(t.r[1]), splat(t.r[2])],
             p: splat(t.p),
         }
     }
@@ -309,15 +309,15 @@ impl<R: Real> Transform<R> {
     /// `self · other`.
     #[inline(always)]
     pub fn compose(&self, o: &Transform<R>) -> Transform<R> {
-        let a = &self.r;
-        let b = &o.r;
-        let r = std::array::from_fn(|i| {
-            std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
-        });
-        let p = std::array::from_fn(|i| {
-            a[i][0] * o.p[0] + a[i][1] * o.p[1] + a[i][2] * o.p[2] + self.p[i]
-        });
-        Transform { r, p }
+        let (a, b) = (&self.r, &o.r);
+        let mut t = *o;
+        for (i, (row, p)) in t.r.iter_mut().zip(&mut t.p).enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+            }
+            *p = a[i][0] * o.p[0] + a[i][1] * o.p[1] + a[i][2] * o.p[2] + self.p[i];
+        }
+        t
     }
 
     /// `self · Rz(angle)`, cheaper than a full product: only the first two columns change.

@@ -30,13 +30,13 @@ struct Scratch {
 type Inputs<'a> = [(&'a [f64], usize)];
 
 /// A kernel over the inputs of a batch.
-struct Batch<'a> {
+struct Batch<'a, K> {
     dy: &'a Dynamics<'a>,
-    kernel: Kernel,
+    kernel: K,
     ins: &'a Inputs<'a>,
 }
 
-impl Batch<'_> {
+impl<K: Kernel> Batch<'_, K> {
     /// Gathers configurations `k..k + LANES` into lanes, runs the kernel, scatters the results
     /// (`stride` per configuration) into `out`. Returns the lanes that failed.
     #[inline(always)]
@@ -44,7 +44,8 @@ impl Batch<'_> {
         let mut at = 0;
         for &(data, width) in self.ins {
             for j in 0..width {
-                s.x[at + j] = F64x4(std::array::from_fn(|l| data[(k + l) * width + j]));
+                let lane = |l: usize| data[(k + l) * width + j];
+                s.x[at + j] = F64x4([lane(0), lane(1), lane(2), lane(3)]);
             }
             at += width;
         }
@@ -94,9 +95,9 @@ impl Dynamics<'_> {
     /// Runs `kernel` on every configuration of `ins` (which all hold `count` of them) into
     /// `out` (`stride` values each), in groups of [`LANES`] and in parallel for large batches.
     /// Returns the first configuration for which it failed (its values NaN), if any.
-    fn run_batch(
+    fn run_batch<K: Kernel>(
         &self,
-        kernel: Kernel,
+        kernel: K,
         ins: &Inputs<'_>,
         out: &mut [f64],
         stride: usize,
@@ -154,7 +155,7 @@ impl Dynamics<'_> {
         out: &mut [f64],
     ) {
         let n = self.n();
-        let kernel = Kernel::Rnea {
+        let kernel = Rnea {
             gravity,
             wrench: wrench.is_some(),
         };
@@ -166,20 +167,20 @@ impl Dynamics<'_> {
     /// [`Dynamics::mass_matrix`] of every configuration (`n` values each in `q`, `n²` out).
     pub fn mass_matrix_batch(&self, q: &[f64], out: &mut [f64]) {
         let n = self.n();
-        self.run_batch(Kernel::Crba, &[(q, n)], out, n * n);
+        self.run_batch(Crba, &[(q, n)], out, n * n);
     }
 
     /// [`Dynamics::coriolis_matrix`] of every configuration (`n` values each in `q` and `qd`,
     /// `n²` out).
     pub fn coriolis_matrix_batch(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
         let n = self.n();
-        self.run_batch(Kernel::Coriolis, &[(q, n), (qd, n)], out, n * n);
+        self.run_batch(Coriolis, &[(q, n), (qd, n)], out, n * n);
     }
 
     /// [`Dynamics::gravity_torque`] of every configuration (`n` values each in `q` and out).
     pub fn gravity_torque_batch(&self, q: &[f64], gravity: Vec3, out: &mut [f64]) {
         let n = self.n();
-        self.run_batch(Kernel::Gravity { gravity }, &[(q, n)], out, n);
+        self.run_batch(Gravity(gravity), &[(q, n)], out, n);
     }
 
     /// [`Dynamics::forward_dynamics`] of every configuration (`n` values each in `q`, `qd`,
@@ -195,47 +196,82 @@ impl Dynamics<'_> {
     ) -> Result<(), usize> {
         let n = self.n();
         let ins = [(q, n), (qd, n), (tau, n)];
-        match self.run_batch(Kernel::Aba { gravity }, &ins, out, n) {
+        match self.run_batch(Aba(gravity), &ins, out, n) {
             None => Ok(()),
             Some(k) => Err(k),
         }
     }
 }
 
-/// The kernels a batch can run, with their constant arguments.
-#[derive(Clone, Copy)]
-enum Kernel {
-    Rnea { gravity: Vec3, wrench: bool },
-    Crba,
-    Coriolis,
-    Gravity { gravity: Vec3 },
-    Aba { gravity: Vec3 },
+/// A kernel on `R`'s lanes: `x` holds each input of the configurations (q, then q̇, ...) one
+/// after the other, `out` the results. Returns the lanes that failed (bit `l` for lane `l`).
+/// One type a kernel, so that each batch's copies hold only its own kernel.
+trait Kernel: Copy + Sync {
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32;
 }
 
-impl Kernel {
-    /// The kernel on `R`'s lanes: `x` holds each input of the configurations (q, then q̇, ...)
-    /// one after the other, `out` the results. Returns the lanes that failed (bit `l` for
-    /// lane `l`).
+#[derive(Clone, Copy)]
+struct Rnea {
+    gravity: Vec3,
+    wrench: bool,
+}
+
+impl Kernel for Rnea {
     #[inline(always)]
-    fn run<R: Real>(self, dy: &Dynamics<'_>, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
         let n = dy.n();
         let (q, x) = x.split_at(n);
-        match self {
-            Kernel::Rnea { gravity, wrench } => {
-                let (qd, x) = x.split_at(n);
-                let (qdd, x) = x.split_at(n);
-                let wrench = if wrench { x.first_chunk() } else { None };
-                dy.inverse_dynamics(ws, q, qd, qdd, gravity, wrench, out);
-            }
-            Kernel::Crba => dy.mass_matrix(ws, q, out),
-            Kernel::Coriolis => dy.coriolis_matrix(ws, q, x, out),
-            Kernel::Gravity { gravity } => dy.gravity_torque(ws, q, gravity, out),
-            Kernel::Aba { gravity } => {
-                let (qd, tau) = x.split_at(n);
-                return dy.forward_dynamics_lanes(ws, q, qd, tau, gravity, out);
-            }
-        }
+        let (qd, x) = x.split_at(n);
+        let (qdd, x) = x.split_at(n);
+        let wrench = if self.wrench { x.first_chunk() } else { None };
+        dy.inverse_dynamics(ws, q, qd, qdd, self.gravity, wrench, out);
         0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Crba;
+
+impl Kernel for Crba {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        dy.mass_matrix(ws, &x[..dy.n()], out);
+        0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Coriolis;
+
+impl Kernel for Coriolis {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        let (q, qd) = x.split_at(dy.n());
+        dy.coriolis_matrix(ws, q, qd, out);
+        0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Gravity(Vec3);
+
+impl Kernel for Gravity {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        dy.gravity_torque(ws, &x[..dy.n()], self.0, out);
+        0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Aba(Vec3);
+
+impl Kernel for Aba {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        let (q, x) = x.split_at(dy.n());
+        let (qd, tau) = x.split_at(dy.n());
+        dy.forward_dynamics_lanes(ws, q, qd, tau, self.0, out)
     }
 }
 
@@ -282,41 +318,33 @@ mod tests {
         let qd: Vec<f64> = (0..12).map(|i| [0.0, 1.5, -0.8][i % 3]).collect();
         let ins = [(&q[..], 3), (&qd[..], 3), (&q[..], 3)];
         let g = [1.0, 0.0, -9.81];
-        for (kernel, stride) in [
-            (
-                Kernel::Rnea {
-                    gravity: g,
-                    wrench: false,
-                },
-                3,
-            ),
-            (Kernel::Crba, 9),
-            (Kernel::Coriolis, 9),
-            (Kernel::Gravity { gravity: g }, 3),
-            (Kernel::Aba { gravity: g }, 3),
-        ] {
-            let batch = Batch {
-                dy: &dy,
-                kernel,
-                ins: &ins,
-            };
-            let mut s = Scratch {
-                lanes: Workspace::new(3),
-                one: Workspace::new(3),
-                x: vec![F64x4::default(); 9],
-                x1: vec![0.0; 9],
-                out: vec![F64x4::default(); stride],
-            };
-            let (mut base, mut best, mut one) = ([f64::NAN; 36], [f64::NAN; 36], [f64::NAN; 36]);
-            assert_eq!(batch.group(0, &mut s, &mut base[..4 * stride]), 0);
-            assert_eq!(batch.group_dispatch(0, &mut s, &mut best[..4 * stride]), 0);
-            for (k, o) in one[..4 * stride].chunks_mut(stride).enumerate() {
-                assert_eq!(batch.one(k, &mut s, o), 0);
-            }
-            let bits = |x: &[f64; 36]| x.map(f64::to_bits);
-            assert_eq!(bits(&base), bits(&one), "{stride}");
-            assert_eq!(bits(&best), bits(&one), "{stride}");
-            assert!(one[..4 * stride].iter().all(|x| x.is_finite()));
+        let wrench = false;
+        check(&dy, &ins, Rnea { gravity: g, wrench }, 3);
+        check(&dy, &ins, Crba, 9);
+        check(&dy, &ins, Coriolis, 9);
+        check(&dy, &ins, Gravity(g), 3);
+        check(&dy, &ins, Aba(g), 3);
+    }
+
+    fn check<K: Kernel>(dy: &Dynamics, ins: &Inputs<'_>, kernel: K, stride: usize) {
+        let batch = Batch { dy, kernel, ins };
+        let width = ins.iter().map(|i| i.1).sum();
+        let mut s = Scratch {
+            lanes: Workspace::new(dy.n()),
+            one: Workspace::new(dy.n()),
+            x: vec![F64x4::default(); width],
+            x1: vec![0.0; width],
+            out: vec![F64x4::default(); stride],
+        };
+        let (mut base, mut best, mut one) = ([f64::NAN; 36], [f64::NAN; 36], [f64::NAN; 36]);
+        assert_eq!(batch.group(0, &mut s, &mut base[..4 * stride]), 0);
+        assert_eq!(batch.group_dispatch(0, &mut s, &mut best[..4 * stride]), 0);
+        for (k, o) in one[..4 * stride].chunks_mut(stride).enumerate() {
+            assert_eq!(batch.one(k, &mut s, o), 0);
         }
+        let bits = |x: &[f64; 36]| x.map(f64::to_bits);
+        assert_eq!(bits(&base), bits(&one), "{stride}");
+        assert_eq!(bits(&best), bits(&one), "{stride}");
+        assert!(one[..4 * stride].iter().all(|x| x.is_finite()));
     }
 }

@@ -37,8 +37,8 @@ impl Dynamics<'_> {
             let (mom, f) = (top(&iv), [iv[3], iv[4], iv[5]]);
             // [ω]× I_o, column by column; with I_o symmetric, [ω]× I_o − I_o [ω]× = P + Pᵀ.
             let io = &inertia.i;
-            let cols: [Vec3<R>; 3] =
-                std::array::from_fn(|k| cross(w, [io[0][k], io[1][k], io[2][k]]));
+            let col = |k: usize| cross(w, [io[0][k], io[1][k], io[2][k]]);
+            let cols: [Vec3<R>; 3] = [col(0), col(1), col(2)];
             let h = inertia.h;
             // [v]×[h]× + [h]×[v]× = h vᵀ + v hᵀ − 2 (v · h) 1.
             let vh = dot(lin, h);

@@ -63,12 +63,20 @@ fn join<R: Real>(a: Vec3<R>, b: Vec3<R>) -> Vec6<R> {
 
 #[inline(always)]
 fn add6<R: Real>(a: &Vec6<R>, b: &Vec6<R>) -> Vec6<R> {
-    std::array::from_fn(|k| a[k] + b[k])
+    let mut out = *a;
+    for (o, y) in out.iter_mut().zip(b) {
+        *o += *y;
+    }
+    out
 }
 
 #[inline(always)]
 fn axpy6<R: Real>(a: &Vec6<R>, s: R, b: &Vec6<R>) -> Vec6<R> {
-    std::array::from_fn(|k| a[k] + s * b[k])
+    let mut out = *a;
+    for (o, y) in out.iter_mut().zip(b) {
+        *o += s * *y;
+    }
+    out
 }
 
 #[inline(always)]
@@ -85,7 +93,8 @@ fn mat3_apply<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
 /// `Aᵀ x` for a 3 × 3 matrix.
 #[inline(always)]
 fn mat3_apply_t<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
-    std::array::from_fn(|k| a[0][k] * x[0] + a[1][k] * x[1] + a[2][k] * x[2])
+    let col = |k: usize| a[0][k] * x[0] + a[1][k] * x[1] + a[2][k] * x[2];
+    [col(0), col(1), col(2)]
 }
 
 /// Motion cross motion: `(ω, v) × (ω', v') = (ω × ω', ω × v' + v × ω')`.
@@ -113,9 +122,12 @@ impl<R: Real> Inertia<R> {
         let c = add(t.rotate(splat(b.com)), t.p);
         let (r, ic, m) = (&t.r, &b.inertia, b.mass);
         // R I_c, then its product with Rᵀ, which is symmetric: six entries.
-        let ri: Mat3<R> = std::array::from_fn(|x| {
-            std::array::from_fn(|y| r[x][0] * ic[0][y] + r[x][1] * ic[1][y] + r[x][2] * ic[2][y])
-        });
+        let mut ri = [[R::zero(); 3]; 3];
+        for (row, rx) in ri.iter_mut().zip(r) {
+            for (y, v) in row.iter_mut().enumerate() {
+                *v = rx[0] * ic[0][y] + rx[1] * ic[1][y] + rx[2] * ic[2][y];
+            }
+        }
         let e = |x: usize, y: usize| {
             ri[x][0] * r[y][0] + ri[x][1] * r[y][1] + ri[x][2] * r[y][2] - c[x] * m * c[y]
         };
