@@ -60,6 +60,8 @@ def test_batches_equal_single_calls_bit_for_bit(count, arm):
         "C": robot.coriolis_matrix(Q, QD),
         "g": robot.gravity_torque(Q),
         "qdd": robot.forward_dynamics(Q, QD, tau),
+        "T": robot.kinetic_energy(Q, QD),
+        "U": robot.potential_energy(Q),
     }
     for k in range(count):
         q, qd, qdd = Q[k], QD[k], QDD[k]
@@ -70,6 +72,8 @@ def test_batches_equal_single_calls_bit_for_bit(count, arm):
             "C": robot.coriolis_matrix(q, qd),
             "g": robot.gravity_torque(q),
             "qdd": robot.forward_dynamics(q, qd, tau[k]),
+            "T": robot.kinetic_energy(q, qd),
+            "U": robot.potential_energy(q),
         }
         for key, value in single.items():
             np.testing.assert_array_equal(batches[key][k], value, err_msg=f"{key} [{k}]")

@@ -96,7 +96,7 @@ type BatchKernel<'a> = dyn Fn(&Dynamics<'_>, &[f64], &[f64], &mut [f64]) + Sync 
 
 impl PyChain {
     /// A new array of shape `(..., *tail)` filled by `f` for every configuration of `q` (and
-    /// of its paired `qd`, if given); by `lanes`, if given, for a batch.
+    /// of its paired `qd`, if given); by `lanes` for a batch.
     fn per_config<'py>(
         &self,
         py: Python<'py>,
@@ -104,7 +104,7 @@ impl PyChain {
         qd: Option<&Bound<'py, PyAny>>,
         tail: &[usize],
         f: &Kernel<'_>,
-        lanes: Option<&BatchKernel<'_>>,
+        lanes: &BatchKernel<'_>,
     ) -> PyResult<Arr<'py>> {
         let dy = self.dynamics(py)?;
         let c = self.q(q)?;
@@ -114,7 +114,7 @@ impl PyChain {
             None => None,
         };
         let qds = qd.as_ref().map(|d| &*d.data);
-        if let (Some(lanes), false) = (lanes, c.leading.is_empty()) {
+        if !c.leading.is_empty() {
             let q = &*c.data;
             let qd = qds.unwrap_or(&[]);
             return Ok(filled(py, &c, tail, |out| lanes(&dy, q, qd, out))?.0);
@@ -233,7 +233,7 @@ impl PyChain {
             None,
             &[n, n],
             &|dy, ws, q, _, o| dy.mass_matrix(ws, q, o),
-            Some(&|dy, q, _, o| dy.mass_matrix_batch(q, o)),
+            &|dy, q, _, o| dy.mass_matrix_batch(q, o),
         )
     }
 
@@ -251,7 +251,7 @@ impl PyChain {
             Some(qd),
             &[n, n],
             &|dy, ws, q, qd, o| dy.coriolis_matrix(ws, q, qd, o),
-            Some(&|dy, q, qd, o| dy.coriolis_matrix_batch(q, qd, o)),
+            &|dy, q, qd, o| dy.coriolis_matrix_batch(q, qd, o),
         )
     }
 
@@ -269,7 +269,7 @@ impl PyChain {
             None,
             &[n],
             &|dy, ws, q, _, o| dy.gravity_torque(ws, q, gravity, o),
-            Some(&|dy, q, _, o| dy.gravity_torque_batch(q, gravity, o)),
+            &|dy, q, _, o| dy.gravity_torque_batch(q, gravity, o),
         )
     }
 
@@ -339,7 +339,7 @@ impl PyChain {
             Some(qd),
             &[],
             &|dy, ws, q, qd, o| o[0] = dy.kinetic_energy(ws, q, qd),
-            None,
+            &|dy, q, qd, o| dy.kinetic_energy_batch(q, qd, o),
         )
     }
 
@@ -356,7 +356,7 @@ impl PyChain {
             None,
             &[],
             &|dy, _, q, _, o| o[0] = dy.potential_energy(q, gravity),
-            None,
+            &|dy, q, _, o| dy.potential_energy_batch(q, gravity, o),
         )
     }
 

@@ -171,6 +171,9 @@ fn batches_equal_single_calls_bit_for_bit() {
         dy.gravity_torque_batch(&q, G, &mut g);
         dy.forward_dynamics_batch(&q, &qd, &tau, G, &mut qdd_back)
             .unwrap();
+        let (mut kinetic, mut potential) = (vec![0.0; count], vec![0.0; count]);
+        dy.kinetic_energy_batch(&q, &qd, &mut kinetic);
+        dy.potential_energy_batch(&q, G, &mut potential);
         let mut one = vec![0.0; n * n];
         for k in 0..count {
             let s = k * n..(k + 1) * n;
@@ -190,6 +193,9 @@ fn batches_equal_single_calls_bit_for_bit() {
             dy.forward_dynamics(&mut ws, qk, qdk, &tau[s.clone()], G, &mut one[..n])
                 .unwrap();
             assert_bits(&qdd_back[s.clone()], &one[..n], "aba", k);
+            let t = dy.kinetic_energy(&mut ws, qk, qdk);
+            let u = dy.potential_energy(qk, G);
+            assert_bits(&[kinetic[k], potential[k]], &[t, u], "energies", k);
             // And the forward dynamics undoes the inverse (a check of the values themselves).
             for (a, b) in qdd_back[s.clone()].iter().zip(qddk) {
                 assert!((a - b).abs() < 1e-8 * (1.0 + b.abs()), "{a} vs {b}");

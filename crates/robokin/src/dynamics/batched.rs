@@ -183,6 +183,19 @@ impl Dynamics<'_> {
         self.run_batch(Gravity(gravity), &[(q, n)], out, n);
     }
 
+    /// [`Dynamics::kinetic_energy`] of every configuration (`n` values each in `q` and `qd`,
+    /// one out).
+    pub fn kinetic_energy_batch(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        self.run_batch(KineticEnergy, &[(q, n), (qd, n)], out, 1);
+    }
+
+    /// [`Dynamics::potential_energy`] of every configuration (`n` values each in `q`, one
+    /// out).
+    pub fn potential_energy_batch(&self, q: &[f64], gravity: Vec3, out: &mut [f64]) {
+        self.run_batch(PotentialEnergy(gravity), &[(q, self.n())], out, 1);
+    }
+
     /// [`Dynamics::forward_dynamics`] of every configuration (`n` values each in `q`, `qd`,
     /// `tau` and out). Fails with the first configuration whose mass matrix is singular (the
     /// values of each such configuration are NaN, the others computed).
@@ -246,8 +259,8 @@ struct Coriolis;
 impl Kernel for Coriolis {
     #[inline(always)]
     fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
-        let (q, qd) = x.split_at(dy.n());
-        dy.coriolis_matrix(ws, q, qd, out);
+        let n = dy.n();
+        dy.coriolis_matrix(ws, &x[..n], &x[n..2 * n], out);
         0
     }
 }
@@ -259,6 +272,29 @@ impl Kernel for Gravity {
     #[inline(always)]
     fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
         dy.gravity_torque(ws, &x[..dy.n()], self.0, out);
+        0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct KineticEnergy;
+
+impl Kernel for KineticEnergy {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, ws: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        let n = dy.n();
+        out[0] = dy.kinetic_energy(ws, &x[..n], &x[n..2 * n]);
+        0
+    }
+}
+
+#[derive(Clone, Copy)]
+struct PotentialEnergy(Vec3);
+
+impl Kernel for PotentialEnergy {
+    #[inline(always)]
+    fn run<R: Real>(self, dy: &Dynamics, _: &mut Workspace<R>, x: &[R], out: &mut [R]) -> u32 {
+        out[0] = dy.potential_energy(&x[..dy.n()], self.0);
         0
     }
 }
@@ -324,6 +360,8 @@ mod tests {
         check(&dy, &ins, Coriolis, 9);
         check(&dy, &ins, Gravity(g), 3);
         check(&dy, &ins, Aba(g), 3);
+        check(&dy, &ins, KineticEnergy, 1);
+        check(&dy, &ins, PotentialEnergy(g), 1);
     }
 
     fn check<K: Kernel>(dy: &Dynamics, ins: &Inputs<'_>, kernel: K, stride: usize) {

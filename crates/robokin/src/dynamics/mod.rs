@@ -280,25 +280,27 @@ impl<'a> Dynamics<'a> {
     }
 
     /// Kinetic energy `½ q̇ᵀ D q̇`, the rotors' included.
-    pub fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], qd: &[f64]) -> f64 {
+    #[inline(always)]
+    pub fn kinetic_energy<R: Real>(&self, ws: &mut Workspace<R>, q: &[R], qd: &[R]) -> R {
         self.sweep(ws, q, Some(qd));
-        let mut e = 0.0;
+        let mut e = R::zero();
         for (i, &qdi) in qd.iter().enumerate() {
             let v = &ws.links[i].vel;
-            e += dot6(v, &ws.links[i].inertia.apply(v)) + self.bodies[i].armature * qdi * qdi;
+            e += dot6(v, &ws.links[i].inertia.apply(v)) + qdi * self.bodies[i].armature * qdi;
         }
-        0.5 * e
+        e * 0.5
     }
 
     /// Potential energy `−Σ m_i gᵀ c_i` in the field `gravity` (zero at the base origin).
-    pub fn potential_energy(&self, q: &[f64], gravity: Vec3) -> f64 {
+    #[inline(always)]
+    pub fn potential_energy<R: Real>(&self, q: &[R], gravity: Vec3) -> R {
         let n = self.n();
         assert_eq!(q.len(), n, "q must have one value per joint");
-        let mut t = *self.chain.base();
-        let mut e = 0.0;
+        let mut t = Transform::splat(self.chain.base());
+        let mut e = R::zero();
         for (i, b) in self.bodies.iter().enumerate() {
             t = self.chain.moved(i, &t, q[i]);
-            e -= b.mass * dot(gravity, add(t.rotate(b.com), t.p));
+            e -= dot(splat(gravity), add(t.rotate(splat(b.com)), t.p)) * b.mass;
         }
         e
     }
