@@ -3,7 +3,6 @@
 
 use std::cell::RefCell;
 use std::ops::{Deref, DerefMut};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -288,42 +287,20 @@ impl PyChain {
         let qd = self.paired(&c, qd, "qd", n, self.what())?;
         let tau = self.paired(&c, tau, "tau", n, self.what())?;
         let (qds, taus) = (&*qd.data, &*tau.data);
-        if !c.leading.is_empty() {
-            let q = &*c.data;
+        let q = &*c.data;
+        let (out, solved) = if c.leading.is_empty() {
+            filled(py, &c, &[n], |out| {
+                let mut ws = Scratch::take(n);
+                dy.forward_dynamics(&mut ws, q, qds, taus, gravity, out)
+                    .map_err(|_| 0) // the index of the one configuration
+            })?
+        } else {
             let work = |out: &mut [f64]| dy.forward_dynamics_batch(q, qds, taus, gravity, out);
-            let (out, solved) = filled(py, &c, &[n], work)?;
-            return solved
-                .map(|()| out)
-                .map_err(|k| singular_error(py, &c.leading, k));
-        }
-        let bad = AtomicUsize::new(usize::MAX);
-        let out = batch(
-            py,
-            &c,
-            &[n],
-            || Scratch::take(n),
-            |scratch, k, q, o| {
-                let s = k * n..(k + 1) * n;
-                if dy
-                    .forward_dynamics(
-                        scratch,
-                        &q[s.clone()],
-                        &qds[s.clone()],
-                        &taus[s],
-                        gravity,
-                        o,
-                    )
-                    .is_err()
-                {
-                    bad.fetch_min(k, Ordering::Relaxed);
-                    o.fill(f64::NAN);
-                }
-            },
-        )?;
-        match bad.into_inner() {
-            usize::MAX => Ok(out),
-            k => Err(singular_error(py, &c.leading, k)),
-        }
+            filled(py, &c, &[n], work)?
+        };
+        solved
+            .map(|()| out)
+            .map_err(|k| singular_error(py, &c.leading, k))
     }
 
     /// ½ q̇ᵀ D q̇, shape (...).
