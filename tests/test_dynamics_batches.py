@@ -137,3 +137,14 @@ def test_gravity_of_a_batch_in_any_direction():
         close(g, robot.inverse_dynamics(Q, 0 * Q, 0 * Q, gravity=gravity))
         for k in range(6):
             np.testing.assert_array_equal(g[k], robot.gravity_torque(Q[k], gravity=gravity))
+
+
+def test_a_chain_without_joints_has_zero_energies():
+    robot = rk.Robot.from_dh([rk.Fixed(0, 0.1, 0.2, 0)])
+    assert robot.n == 0
+    for count in (1, 5, 130):
+        np.testing.assert_array_equal(
+            robot.kinetic_energy(np.zeros((count, 0)), np.zeros((count, 0))), 0
+        )
+        np.testing.assert_array_equal(robot.potential_energy(np.zeros((count, 0))), 0)
+        assert robot.mass_matrix(np.zeros((count, 0))).shape == (count, 0, 0)

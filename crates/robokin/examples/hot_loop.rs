@@ -52,7 +52,7 @@ fn main() {
         // The values per configuration, and the one summed (as the modes below sum).
         let (stride, at) = match kernel {
             "rnea" => {
-                dynamics.inverse_dynamics_batch(&q, &qd, &qdd, g, None, &mut out);
+                dynamics.inverse_dynamics_batch(&q, &qd, &qdd, g, None, &mut out[..6 * count]);
                 (6, 1)
             }
             "crba" => {
@@ -64,7 +64,7 @@ fn main() {
                 (36, 7)
             }
             "aba" => {
-                let ok = dynamics.forward_dynamics_batch(&q, &qd, &qdd, g, &mut out);
+                let ok = dynamics.forward_dynamics_batch(&q, &qd, &qdd, g, &mut out[..6 * count]);
                 assert!(ok.is_ok(), "the UR5's mass matrix is regular");
                 (6, 1)
             }

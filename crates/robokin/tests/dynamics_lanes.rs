@@ -272,12 +272,7 @@ fn a_singular_lane_fails_alone_and_is_named() {
     }
     // Only the tail's.
     let from = 7;
-    let r = dy.forward_dynamics_batch(
-        &q[2 * from..],
-        &qd[2 * from..],
-        &tau[2 * from..],
-        G,
-        &mut out,
-    );
+    let (q, qd, tau) = (&q[2 * from..], &qd[2 * from..], &tau[2 * from..]);
+    let r = dy.forward_dynamics_batch(q, qd, tau, G, &mut out[..2 * (count - from)]);
     assert_eq!(r, Err(9 - from));
 }

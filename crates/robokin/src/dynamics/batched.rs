@@ -92,9 +92,9 @@ impl<K: Kernel> Batch<'_, K> {
 }
 
 impl Dynamics<'_> {
-    /// Runs `kernel` on every configuration of `ins` (which all hold `count` of them) into
-    /// `out` (`stride` values each), in groups of [`LANES`] and in parallel for large batches.
-    /// Returns the first configuration for which it failed (its values NaN), if any.
+    /// Runs `kernel` on every configuration of `out` (`stride` values each; `ins` hold the
+    /// same number), in groups of [`LANES`] and in parallel for large batches. Returns the
+    /// first configuration for which it failed (its values NaN), if any.
     fn run_batch<K: Kernel>(
         &self,
         kernel: K,
@@ -103,9 +103,10 @@ impl Dynamics<'_> {
         stride: usize,
     ) -> Option<usize> {
         let (n, width) = (self.n(), ins.iter().map(|i| i.1).sum::<usize>());
-        let count = ins[0].0.len() / ins[0].1.max(1);
+        // From the output: a chain without joints has no inputs, but an energy per configuration.
+        let count = out.len().checked_div(stride).unwrap_or(0);
         assert!(
-            ins.iter().all(|(d, w)| d.len() == count * w) && out.len() >= count * stride,
+            ins.iter().all(|(d, w)| d.len() == count * w),
             "the inputs and the output must hold the same number of configurations"
         );
         let batch = Batch {
