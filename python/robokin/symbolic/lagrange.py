@@ -200,14 +200,17 @@ def _times(a: Fourier, b: Fourier) -> Fourier:
 def _orthonormal(R: sp.MatrixBase) -> bool:
     """RᵀR = I, tested at random values of every symbol in R: an identity in them holds at
     random points, and a failure shows there (constant angles such as cos(3/10) need no
-    simplification this way)."""
+    simplification this way). The points are positive, so that √x or log x of a symbol is
+    real there (an identity on an open set of values holds everywhere); a NaN all the same
+    counts as a failure, quietly."""
     rng = np.random.default_rng(0)
     free = sorted(R.free_symbols, key=sp.default_sort_key)
     f = sp.lambdify(free, R.T * R - sp.eye(3), "numpy")
-    return all(
-        np.abs(np.asarray(f(*rng.uniform(-2, 2, len(free))), dtype=float)).max() < 1e-9
-        for _ in range(3)
-    )
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return all(
+            np.abs(np.asarray(f(*rng.uniform(0.1, 2, len(free))), dtype=float)).max() < 1e-9
+            for _ in range(3)
+        )
 
 
 def _by_trig(e: sp.Expr, coords: Sequence[sp.Symbol]) -> dict[sp.Expr, sp.Expr]:
