@@ -4,37 +4,11 @@ use robokin::batch::for_each_config;
 use robokin::kinematics::{ee_velocity, fk, fk_all_into, jacobian_into, joint_torques_into};
 use robokin::singularity::{analyze, default_task, manipulability};
 use robokin::spatial::Transform;
-use robokin::{chain_from_dh, Chain, Convention, DhRow, Frame, Joint, JointKind};
+use robokin::{chain_from_dh, Chain, Convention, Frame, Joint, JointKind};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-fn row(kind: Option<JointKind>, theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
-    DhRow {
-        kind,
-        theta,
-        d,
-        a,
-        alpha,
-        limits: None,
-        name: String::new(),
-    }
-}
-
-const R: Option<JointKind> = Some(JointKind::Revolute);
-const P: Option<JointKind> = Some(JointKind::Prismatic);
-
-fn std_chain(rows: &[DhRow]) -> Chain {
-    chain_from_dh(
-        rows,
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap()
-}
-
-fn planar_2r(l1: f64, l2: f64) -> Chain {
-    std_chain(&[row(R, 0.0, 0.0, l1, 0.0), row(R, 0.0, 0.0, l2, 0.0)])
-}
+mod common;
+use common::{planar_2r, row, std_chain, P, R};
 
 /// A 6-joint arm with every kind of row constant and both joint kinds.
 fn mixed_arm() -> Chain {

@@ -5,19 +5,10 @@
 use robokin::dynamics::{rk4, Dynamics, SimulateError, Workspace};
 use robokin::model::{Drive, LinkInertia};
 use robokin::spatial::Transform;
-use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
+use robokin::{chain_from_dh, Chain, Convention};
 
-fn row(kind: JointKind, theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
-    DhRow {
-        kind: Some(kind),
-        theta,
-        d,
-        a,
-        alpha,
-        limits: None,
-        name: String::new(),
-    }
-}
+mod common;
+use common::{row, P, R};
 
 fn link(mass: f64, com: [f64; 3], inertia: [f64; 3], drive: Drive) -> LinkInertia {
     let [x, y, z] = inertia;
@@ -29,9 +20,6 @@ fn link(mass: f64, com: [f64; 3], inertia: [f64; 3], drive: Drive) -> LinkInerti
     }
 }
 
-const R: JointKind = JointKind::Revolute;
-const P: JointKind = JointKind::Prismatic;
-
 /// Link lengths 1 and 0.8, masses 2 and 1.5 with centres of mass 0.4 and 0.3 from the joints,
 /// moments 0.1 and 0.05 about z.
 fn planar_2r() -> Chain {
@@ -41,21 +29,9 @@ fn planar_2r() -> Chain {
         inertia: Some([[0.0, 0.0, 0.0], [0.0, iz, 0.0], [0.0, 0.0, iz]]),
         drive: Drive::default(),
     };
-    planar(1.0, 0.8)
+    common::planar_2r(1.0, 0.8)
         .with_inertias(vec![l(2.0, 0.6, 0.1), l(1.5, 0.5, 0.05)])
         .unwrap()
-}
-
-/// A planar 2R chain without inertial data.
-fn planar(l1: f64, l2: f64) -> Chain {
-    let rows = [row(R, 0.0, 0.0, l1, 0.0), row(R, 0.0, 0.0, l2, 0.0)];
-    chain_from_dh(
-        &rows,
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap()
 }
 
 /// Six joints, both kinds, both with rotor inertia, off-diagonal inertia, a tilted base.
@@ -220,7 +196,7 @@ fn rk4_conserves_energy_and_reports_bad_spans() {
 
 #[test]
 fn missing_data_names_the_link() {
-    let chain = planar(1.0, 1.0);
+    let chain = common::planar_2r(1.0, 1.0);
     let err = Dynamics::new(&chain).unwrap_err();
     assert!(
         err.0.contains("link 1") && err.0.contains("no mass"),

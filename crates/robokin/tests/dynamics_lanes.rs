@@ -11,6 +11,8 @@ use robokin::rng::SplitMix64;
 use robokin::spatial::Transform;
 use robokin::{chain_from_dh, Chain, Convention, DhRow, Joint, JointKind};
 
+mod common;
+
 fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * rng.next_f64()
 }
@@ -71,12 +73,12 @@ fn random_arm(rng: &mut SplitMix64) -> Chain {
         let mut rows = Vec::new();
         for i in 0..n {
             if rng.next_f64() < 0.15 {
-                rows.push(row(rng, None));
+                rows.push(random_row(rng, None));
             }
             let kind = random_kind(rng);
             rows.push(DhRow {
                 name: format!("q{i}"),
-                ..row(rng, Some(kind))
+                ..random_row(rng, Some(kind))
             });
         }
         let convention = if rng.next_f64() < 0.5 {
@@ -100,22 +102,9 @@ fn random_arm(rng: &mut SplitMix64) -> Chain {
     chain.with_inertias(links).unwrap()
 }
 
-/// A DH row `[θ, d, a, α]`.
-fn dh(kind: Option<JointKind>, [theta, d, a, alpha]: [f64; 4]) -> DhRow {
-    DhRow {
-        kind,
-        theta,
-        d,
-        a,
-        alpha,
-        limits: None,
-        name: String::new(),
-    }
-}
-
-fn row(rng: &mut SplitMix64, kind: Option<JointKind>) -> DhRow {
+fn random_row(rng: &mut SplitMix64, kind: Option<JointKind>) -> DhRow {
     let [theta, d, a] = [(); 3].map(|()| uniform(rng, -1.0, 1.0));
-    dh(kind, [theta, d, a, uniform(rng, -3.0, 3.0)])
+    common::row(kind, theta, d, a, uniform(rng, -3.0, 3.0))
 }
 
 /// `count · width` values in [−2, 2], a tenth of them exactly zero.
@@ -207,7 +196,6 @@ fn batches_equal_single_calls_bit_for_bit() {
 /// A planar 2R arm whose only mass is a point at the tip: its mass matrix is singular exactly
 /// when the arm is stretched (`q2 = 0`).
 fn point_mass_2r() -> Chain {
-    let rows = [1.0, 0.7].map(|a| dh(Some(JointKind::Revolute), [0.0, 0.0, a, 0.0]));
     let links = vec![
         LinkInertia {
             mass: Some(0.0),
@@ -220,11 +208,7 @@ fn point_mass_2r() -> Chain {
             ..LinkInertia::default()
         },
     ];
-    let (id, conv) = (Transform::IDENTITY, Convention::Standard);
-    chain_from_dh(&rows, conv, id, id)
-        .unwrap()
-        .with_inertias(links)
-        .unwrap()
+    common::planar_2r(1.0, 0.7).with_inertias(links).unwrap()
 }
 
 #[test]

@@ -5,38 +5,15 @@
 use robokin::ik::analytic::{Analytic, Family, Free, Options, Order, Position, Solutions, Tail};
 use robokin::kinematics::fk;
 use robokin::spatial::Transform;
-use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
+use robokin::{Chain, DhRow, JointKind};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-const R: Option<JointKind> = Some(JointKind::Revolute);
-const P: Option<JointKind> = Some(JointKind::Prismatic);
+mod common;
+use common::{chain, row, P, R};
 
-/// A joint row `(kind, θ, d, a, α)` of a standard DH table.
-fn row(kind: Option<JointKind>, theta: f64, d: f64, a: f64, alpha: f64) -> DhRow {
-    let name = String::new();
-    let limits = None;
-    DhRow {
-        kind,
-        theta,
-        d,
-        a,
-        alpha,
-        limits,
-        name,
-    }
-}
-
-fn chain(rows: &[DhRow], base: Transform, tool: Transform) -> Chain {
-    chain_from_dh(rows, Convention::Standard, base, tool).unwrap()
-}
-
-fn ur5() -> Chain {
-    let d = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
-    let a = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
-    let alpha = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2, 0.0];
-    let rows: Vec<DhRow> = (0..6).map(|i| row(R, 0.0, d[i], a[i], alpha[i])).collect();
-    chain(&rows, Transform::IDENTITY, Transform::IDENTITY)
-}
+#[path = "../benches/common/ur5.rs"]
+mod ur5_model;
+use ur5_model::ur5;
 
 /// The PUMA 560 geometry: shoulder height `d1`, shoulder offset `d3`, elbow offset `a3`.
 fn puma_with(d1: f64, d3: f64, a3: f64) -> Chain {

@@ -7,8 +7,11 @@ use robokin::kinematics::fk;
 use robokin::rng::SplitMix64;
 use robokin::singularity::default_task;
 use robokin::spatial::{rotation_log, Transform};
-use robokin::{chain_from_dh, Chain, Convention, DhRow, JointKind};
+use robokin::{Chain, DhRow};
 use std::f64::consts::PI;
+
+mod common;
+use common::{planar_2r, row, std_chain, R};
 
 fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * rng.next_f64()
@@ -18,23 +21,17 @@ fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
 /// [−π, π], optional symmetric limits.
 fn random_arm(rng: &mut SplitMix64, n: usize, limits: Option<f64>) -> Chain {
     let rows: Vec<DhRow> = (0..n)
-        .map(|i| DhRow {
-            kind: Some(JointKind::Revolute),
-            theta: uniform(rng, -PI, PI),
-            d: uniform(rng, -0.5, 0.5),
-            a: uniform(rng, -0.5, 0.5),
-            alpha: uniform(rng, -PI, PI),
-            limits: limits.map(|l| (-l, l)),
-            name: format!("q{}", i + 1),
+        .map(|i| {
+            let (theta, d) = (uniform(rng, -PI, PI), uniform(rng, -0.5, 0.5));
+            let (a, alpha) = (uniform(rng, -0.5, 0.5), uniform(rng, -PI, PI));
+            DhRow {
+                limits: limits.map(|l| (-l, l)),
+                name: format!("q{}", i + 1),
+                ..row(R, theta, d, a, alpha)
+            }
         })
         .collect();
-    chain_from_dh(
-        &rows,
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap()
+    std_chain(&rows)
 }
 
 fn random_q(rng: &mut SplitMix64, chain: &Chain) -> Vec<f64> {
@@ -115,25 +112,6 @@ fn random_7r_arms_reach_poses_of_random_configurations() {
 fn limited_arms_stay_within_their_limits() {
     let (ok, total) = sweep(6, 20, 20, Some(2.0));
     assert!(ok * 100 >= total * 99, "{ok} of {total}");
-}
-
-fn planar_2r(l1: f64, l2: f64) -> Chain {
-    let row = |a: f64| DhRow {
-        kind: Some(JointKind::Revolute),
-        theta: 0.0,
-        d: 0.0,
-        a,
-        alpha: 0.0,
-        limits: None,
-        name: String::new(),
-    };
-    chain_from_dh(
-        &[row(l1), row(l2)],
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap()
 }
 
 #[test]
@@ -286,13 +264,7 @@ fn bad_targets_and_options_are_errors() {
         )
         .is_err());
     assert!(Solver::new(&chain, [0.0; 6], 2).is_err());
-    let no_joints = chain_from_dh(
-        &[],
-        Convention::Standard,
-        Transform::IDENTITY,
-        Transform::IDENTITY,
-    )
-    .unwrap();
+    let no_joints = std_chain(&[]);
     assert!(Solver::new(&no_joints, [1.0; 6], 0).is_err());
     assert!(Solver::new(&chain, [1.0, f64::NAN, 0.0, 0.0, 0.0, 0.0], 2).is_err());
 }
