@@ -209,12 +209,13 @@ def print_accuracy(acc: dict[str, dict[str, float]], poses: int) -> None:
 # ---------------------------------------------------------------------------------- groups
 
 
-def groups(peers: Peers, T: np.ndarray, subset: int) -> tuple[list[Group], list[Goal]]:
+def groups(
+    peers: Peers, T: np.ndarray, subset: int, threads: int
+) -> tuple[list[Group], list[Goal]]:
     robot, n = peers.robot, len(T)
     Te = peers.peer_pose(T)
     t, te = T[0].copy(), Te[0].copy()
     r, p = columns(te), te[:3, 3].tolist()
-    threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     eaik_call = Case("EAIK", "robot.IK(T)", "ik(t)", {"ik": peers.eaik.IK, "t": te})
     call = Group(
         "analytic IK, one call (one UR5 pose -> its solutions)",
@@ -398,11 +399,12 @@ def main(argv: list[str] | None = None) -> int:
     acc = accuracy(peers, T[:CHECK_POSES])
     print_accuracy(acc, CHECK_POSES)
 
-    timed, goals = groups(peers, T, settings.rtb_subset)
-    threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    # EAIK's batch gets a worker thread per usable CPU.
+    threads = env["cpus_usable"] or os.cpu_count() or 1
+    timed, goals = groups(peers, T, settings.rtb_subset, threads)
     checks = {}
     for name in FAMILY_ARMS:
-        more, checks[name] = family_groups(name, FAMILY_BATCH[settings.name], threads or 1)
+        more, checks[name] = family_groups(name, FAMILY_BATCH[settings.name], threads)
         timed += more
     print_family_checks(checks)
     run(timed, goals, settings)
