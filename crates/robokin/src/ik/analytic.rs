@@ -334,9 +334,9 @@ fn minus_turns(x: f64) -> f64 {
     x - TAU * ((x * (1.0 / TAU) + SHIFTER) - SHIFTER)
 }
 
-/// Angle to (−π, π].
+/// Angle to (−π, π] (also the numeric solver's answers and null-space steps).
 #[inline]
-fn wrap(x: f64) -> f64 {
+pub(crate) fn wrap(x: f64) -> f64 {
     // Most angles come from atan2 already in range: then the rounding would return them as
     // they are, so it is skipped.
     if x > -PI && x <= PI {

@@ -491,9 +491,7 @@ impl<'c> Solver<'c> {
     fn finish(&mut self, target: &Transform, out: &mut [f64]) -> (f64, f64) {
         for (i, x) in self.best.iter_mut().enumerate() {
             if self.wraps[i] {
-                // Into (−π, π]: rem_euclid gives [0, 2π).
-                let r = (*x + PI).rem_euclid(2.0 * PI) - PI;
-                *x = if r == -PI { PI } else { r };
+                *x = analytic::wrap(*x);
             }
         }
         out[..self.best.len()].copy_from_slice(&self.best);
@@ -591,7 +589,7 @@ impl<'c> Solver<'c> {
         for (i, d) in self.null.iter_mut().enumerate() {
             *d = self.pref[i] - self.q[i];
             if self.wraps[i] {
-                *d = (*d + PI).rem_euclid(2.0 * PI) - PI;
+                *d = analytic::wrap(*d);
             }
         }
         // J_W J_Wᵀ + δ I and J_W z.
