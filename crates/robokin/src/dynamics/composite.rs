@@ -52,6 +52,8 @@ trait Step<R: Real> {
     fn origin(&self) -> Vec3<R>;
     /// `R v`.
     fn rotate(&self, v: Vec3<R>) -> Vec3<R>;
+    /// `Rᵀ v`.
+    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R>;
     /// `R S Rᵀ`.
     fn rotate_sym(&self, m: &Sym3<R>) -> Sym3<R>;
 }
@@ -82,6 +84,13 @@ impl<R: Real> Step<R> for Dh<R> {
     }
 
     #[inline(always)]
+    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
+        // Rx(α) undone, then Rz(θ) (the order of `JointToParent::rotate_inv`, so the same bits).
+        let (y, z) = (v[1] * self.ca + v[2] * self.sa, v[2] * self.ca - v[1] * self.sa);
+        [self.c * v[0] + self.s * y, self.c * y - self.s * v[0], z]
+    }
+
+    #[inline(always)]
     fn rotate_sym(&self, m: &Sym3<R>) -> Sym3<R> {
         // About z first, then about x.
         let z = rotate_in_plane(m, (0, 1, 2), self.c, self.s);
@@ -98,6 +107,11 @@ impl<R: Real> Step<R> for Transform<R> {
     #[inline(always)]
     fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
         Transform::rotate(self, v)
+    }
+
+    #[inline(always)]
+    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
+        Transform::rotate_inv(self, v)
     }
 
     #[inline(always)]
@@ -226,5 +240,22 @@ pub(super) fn force_to_parent<R: Real>(x: &JointToParent<R>, f: &Force<R>) -> Fo
     on_step!(x, |x| {
         let lin = x.rotate(f.f());
         Force::new(add(x.rotate(f.n()), cross(x.origin(), lin)), lin)
+    })
+}
+
+/// `X m` for two motions `m = (ω, v)` of the parent's frame (the RNEA's velocity and
+/// acceleration): `(Rᵀ ω, Rᵀ (v + ω × p))` in the joint's frame `x = (R, p)`, with the step's
+/// variant matched once for both.
+#[inline(always)]
+pub(super) fn motions_to_child<R: Real>(
+    x: &JointToParent<R>,
+    [(w0, v0), (w1, v1)]: [(Vec3<R>, Vec3<R>); 2],
+) -> [(Vec3<R>, Vec3<R>); 2] {
+    on_step!(x, |x| {
+        let p = x.origin();
+        [
+            (x.rotate_inv(w0), x.rotate_inv(add(v0, cross(w0, p)))),
+            (x.rotate_inv(w1), x.rotate_inv(add(v1, cross(w1, p)))),
+        ]
     })
 }

@@ -1,6 +1,6 @@
 //! The recursive Newton–Euler algorithm in base coordinates.
 
-use super::composite::{axis_dot, force_to_parent};
+use super::composite::{axis_dot, force_to_parent, motions_to_child};
 use super::{mat3_apply, Dynamics, Force, Motion, Workspace};
 use crate::lanes::{splat, splat3x3, Real};
 use crate::model::JointKind;
@@ -80,9 +80,7 @@ impl Dynamics<'_> {
         for (i, b) in bodies.iter().enumerate() {
             let x = self.chain.joint_to_parent(i, q[i]);
             // Into frame i: ω' = Rᵀ ω, v' = Rᵀ (v + ω × p).
-            let p = x.p();
-            (v, w) = (x.rotate_inv(add(v, cross(w, p))), x.rotate_inv(w));
-            (vd, wd) = (x.rotate_inv(add(vd, cross(wd, p))), x.rotate_inv(wd));
+            [(w, v), (wd, vd)] = motions_to_child(&x, [(w, v), (wd, vd)]);
             let prismatic = joints[i].kind == JointKind::Prismatic;
             // S q̈ and the velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇
             // for a revolute joint, (0, ω × z) q̇ for a prismatic one.
