@@ -203,19 +203,13 @@ impl Real for F64x4 {
         if self.0.iter().all(|&x| crate::spatial::sin_cos_in_range(x)) {
             crate::spatial::sin_cos_reduced(self, crate::spatial::sin_cos_lane_consts())
         } else {
-            lane_by_lane_sin_cos(self)
+            // Rare (huge or NaN angles): lane by lane, each on its own path. (Out of line, as
+            // a cold function, it saved 18 instructions a UR5 configuration on `rnea-lanes`
+            // and 73 on `aba-lanes` but cost 61 on `coriolis-lanes`: kept inline.)
+            let sc = self.0.map(crate::spatial::sin_cos);
+            (F64x4(sc.map(|x| x.0)), F64x4(sc.map(|x| x.1)))
         }
     }
-}
-
-/// [`Real::sin_cos`] of lanes some of which are out of the polynomial's range (huge or NaN
-/// angles, rare): lane by lane, each on its own path. Out of line, so that the library calls
-/// do not take the registers of the kernel around the usual path.
-#[cold]
-#[inline(never)]
-fn lane_by_lane_sin_cos(x: F64x4) -> (F64x4, F64x4) {
-    let sc = x.0.map(crate::spatial::sin_cos);
-    (F64x4(sc.map(|x| x.0)), F64x4(sc.map(|x| x.1)))
 }
 
 /// `v` in every lane.

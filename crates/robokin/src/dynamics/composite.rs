@@ -86,7 +86,10 @@ impl<R: Real> Step<R> for Dh<R> {
     #[inline(always)]
     fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
         // Rx(α) undone, then Rz(θ) (the order of `JointToParent::rotate_inv`, so the same bits).
-        let (y, z) = (v[1] * self.ca + v[2] * self.sa, v[2] * self.ca - v[1] * self.sa);
+        let (y, z) = (
+            v[1] * self.ca + v[2] * self.sa,
+            v[2] * self.ca - v[1] * self.sa,
+        );
         [self.c * v[0] + self.s * y, self.c * y - self.s * v[0], z]
     }
 
