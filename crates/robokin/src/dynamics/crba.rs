@@ -65,23 +65,29 @@ impl Dynamics<'_> {
             return;
         };
         let mut c = LocalInertia::of(last);
-        for i in (0..n).rev() {
+        // Joint 0's column and composite come after the loop, and each column's move into
+        // frame 0 after its inner loop: there only `S_0ᵀ F` and `S_0ᵀ I^c_0 S_0` are used, and
+        // the optimiser drops the rest of the move and of `I^c_0` (the same values: the
+        // operations that are left are those of the full move).
+        for i in (1..n).rev() {
             let mut f = c.along_axis(joints[i].kind);
             // D_ii = S_iᵀ I^c_i S_i + G_i² Jm_i (the rotor).
             out[i * n + i] = axis_dot(joints[i].kind, &f) + bodies[i].armature;
-            for j in (0..i).rev() {
+            for j in (1..i).rev() {
                 // F in frame j, then D_ij = D_ji = S_jᵀ F.
                 f = force_to_parent(&links[j + 1].to_parent, &f);
                 let d = axis_dot(joints[j].kind, &f);
                 out[i * n + j] = d;
                 out[j * n + i] = d;
             }
-            if i > 0 {
-                // I^c_{i−1} = I_{i−1} + X_iᵀ I^c_i X_i.
-                c = c.in_parent(&links[i].to_parent);
-                c.add_assign(&LocalInertia::of(&bodies[i - 1]));
-            }
+            let d = axis_dot(joints[0].kind, &force_to_parent(&links[1].to_parent, &f));
+            out[i * n] = d;
+            out[i] = d;
+            // I^c_{i−1} = I_{i−1} + X_iᵀ I^c_i X_i.
+            c = c.in_parent(&links[i].to_parent);
+            c.add_assign(&LocalInertia::of(&bodies[i - 1]));
         }
+        out[0] = axis_dot(joints[0].kind, &c.along_axis(joints[0].kind)) + bodies[0].armature;
     }
 
     /// `D` from the axes and inertias of the last sweep, in base coordinates (the forward
