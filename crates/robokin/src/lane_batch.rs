@@ -40,6 +40,23 @@ fn gather(x: &mut [F64x4], rows: &[f64], step: usize) {
     }
 }
 
+/// Lane `l` of `v[j]` into `out[l · stride + j]`.
+#[inline(always)]
+fn scatter(v: &[F64x4], out: &mut [f64], stride: usize) {
+    let out = &mut out[..LANES * stride];
+    for (j, v) in v.iter().enumerate() {
+        for (l, x) in v.0.iter().enumerate() {
+            out[l * stride + j] = *x;
+        }
+    }
+}
+
+/// [`scatter`] with a stride known when compiling.
+#[inline(always)]
+fn scatter_fixed<const S: usize>(v: &[F64x4], out: &mut [f64]) {
+    scatter(&v[..S], out, S);
+}
+
 /// Per worker: the workspaces, inputs and outputs of a group and of one configuration.
 pub(crate) struct Scratch<K: LaneKernel> {
     lanes: K::Ws<F64x4>,
@@ -76,7 +93,8 @@ impl<K: LaneKernel> Batch<'_, K> {
         for &(rows, width) in self.ins {
             let (rows, step) = rows.span(k, LANES, width);
             let x = &mut s.x[at..at + width];
-            // Packed rows (the usual case) apart: there the bounds checks fold away.
+            // Packed rows (the usual case) apart: there the bounds checks fold away. (With the
+            // widths 6 and 7 unrolled, rnea-lanes and fk-lanes counted 1–2 % more.)
             if step == width {
                 gather(x, rows, width);
             } else {
@@ -85,12 +103,16 @@ impl<K: LaneKernel> Batch<'_, K> {
             at += width;
         }
         let failed = self.kernel.run(&mut s.lanes, &s.x, &mut s.out);
-        let stride = s.out.len();
-        let out = &mut out[..LANES * stride];
-        for (j, v) in s.out.iter().enumerate() {
-            for (l, x) in v.0.iter().enumerate() {
-                out[l * stride + j] = *x;
-            }
+        // The strides of six- and seven-joint arms' results (n, n², 6 n) unrolled: −6 % of
+        // jacobian-lanes' instructions, −4 % of crba-lanes'. (The pose's 16 too cost fk-lanes
+        // 1 % more.)
+        match s.out.len() {
+            6 => scatter_fixed::<6>(&s.out, out),
+            7 => scatter_fixed::<7>(&s.out, out),
+            36 => scatter_fixed::<36>(&s.out, out),
+            42 => scatter_fixed::<42>(&s.out, out),
+            49 => scatter_fixed::<49>(&s.out, out),
+            stride => scatter(&s.out, out, stride),
         }
         failed
     }
@@ -210,4 +232,29 @@ pub(crate) fn three_joint_chain(
         row(JointKind::Revolute, 0.3, 0.0),
     ];
     chain_from_dh(&rows, Convention::Modified, base, tool).expect("a valid table")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unrolled scatters put every lane where the general one does.
+    #[test]
+    fn fixed_scatters_are_the_general_one() {
+        fn check<const S: usize>() {
+            let v: Vec<F64x4> = (0..S)
+                .map(|j| F64x4([0, 1, 2, 3].map(|l| (100 * j + l) as f64)))
+                .collect();
+            let (mut fixed, mut general) = (vec![f64::NAN; LANES * S], vec![0.0; LANES * S]);
+            scatter_fixed::<S>(&v, &mut fixed);
+            scatter(&v, &mut general, S);
+            assert_eq!(fixed, general, "stride {S}");
+            assert_eq!(general[3 * S + S - 1], (100 * (S - 1) + 3) as f64);
+        }
+        check::<6>();
+        check::<7>();
+        check::<36>();
+        check::<42>();
+        check::<49>();
+    }
 }
