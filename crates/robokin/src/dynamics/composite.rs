@@ -262,3 +262,14 @@ pub(super) fn motions_to_child<R: Real>(
         ]
     })
 }
+
+/// `x`, built again from its variant's fields: stored into the workspace, a plain copy of
+/// the enum moved all of its bytes (those of a general transform, 12 lane values) whatever
+/// the variant, this writes only the fields of `x`'s.
+#[inline(always)]
+pub(super) fn variant_copy<R: Real>(x: &JointToParent<R>) -> JointToParent<R> {
+    match *x {
+        JointToParent::Dh { c, s, ca, sa, p } => JointToParent::Dh { c, s, ca, sa, p },
+        JointToParent::General(t) => JointToParent::General(t),
+    }
+}
