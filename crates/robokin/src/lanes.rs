@@ -201,9 +201,11 @@ impl Real for F64x4 {
     #[inline(always)]
     fn sin_cos(self) -> (F64x4, F64x4) {
         if self.0.iter().all(|&x| crate::spatial::sin_cos_in_range(x)) {
-            crate::spatial::sin_cos_reduced(self)
+            crate::spatial::sin_cos_reduced(self, crate::spatial::sin_cos_lane_consts())
         } else {
-            // Rare (huge or NaN angles): lane by lane, each on its own path.
+            // Rare (huge or NaN angles): lane by lane, each on its own path. (Out of line, as
+            // a cold function, it saved 18 instructions a UR5 configuration on `rnea-lanes`
+            // and 73 on `aba-lanes` but cost 61 on `coriolis-lanes`: kept inline.)
             let sc = self.0.map(crate::spatial::sin_cos);
             (F64x4(sc.map(|x| x.0)), F64x4(sc.map(|x| x.1)))
         }

@@ -1,6 +1,6 @@
 //! The recursive Newton–Euler algorithm in base coordinates.
 
-use super::composite::{axis_dot, force_to_parent};
+use super::composite::{axis_dot, force_to_parent, motions_to_child, variant_copy};
 use super::{mat3_apply, Dynamics, Force, Motion, Workspace};
 use crate::lanes::{splat, splat3x3, Real};
 use crate::model::JointKind;
@@ -80,9 +80,7 @@ impl Dynamics<'_> {
         for (i, b) in bodies.iter().enumerate() {
             let x = self.chain.joint_to_parent(i, q[i]);
             // Into frame i: ω' = Rᵀ ω, v' = Rᵀ (v + ω × p).
-            let p = x.p();
-            (v, w) = (x.rotate_inv(add(v, cross(w, p))), x.rotate_inv(w));
-            (vd, wd) = (x.rotate_inv(add(vd, cross(wd, p))), x.rotate_inv(wd));
+            [(w, v), (wd, vd)] = motions_to_child(&x, [(w, v), (wd, vd)]);
             let prismatic = joints[i].kind == JointKind::Prismatic;
             // S q̈ and the velocity-product term v × S q̇, S the unit z motion: (ω × z, v × z) q̇
             // for a revolute joint, (0, ω × z) q̇ for a prismatic one.
@@ -104,7 +102,9 @@ impl Dynamics<'_> {
             let inertia = splat3x3(&b.inertia);
             let (iw, ia) = (mat3_apply(&inertia, w), mat3_apply(&inertia, wd));
             let l = &mut ws.links[i];
-            l.to_parent = x;
+            // (On lanes only: on `f64` the plain copy of the enum is the cheaper, 3,506
+            // instructions a scalar RNEA against 3,668.)
+            l.to_parent = if R::LANES > 1 { variant_copy(&x) } else { x };
             l.force = Force::new(add(add(ia, cross(w, iw)), cross(c, f)), f);
         }
         let mut f = match wrench {
