@@ -11,6 +11,9 @@
 //!   each.
 //!
 //! Everything is drawn from one splitmix64 stream (seed 7), so the figures repeat exactly.
+//! With an argument `FILE`, every answer (status, iterations, the configuration and the two
+//! error norms, the floats as their bits in hexadecimal) is also written there, one target a
+//! line: two builds give the same answers when their files are the same.
 
 use robokin::ik::numeric::{weights_of_rows, Options, Solver};
 use robokin::kinematics::fk;
@@ -61,8 +64,9 @@ struct Tally {
 }
 
 impl Tally {
-    /// Solves the poses of `qs` on `chain`, one solver per target.
-    fn run(&mut self, chain: &Chain, qs: &[Vec<f64>]) {
+    /// Solves the poses of `qs` on `chain`, one solver per target; appends a line per
+    /// answer to `answers` when given (see the module notes).
+    fn run(&mut self, chain: &Chain, qs: &[Vec<f64>], answers: &mut Option<String>) {
         let task = robokin::singularity::default_task(chain);
         let weights = weights_of_rows(&task.rows);
         let opts = Options::default();
@@ -73,6 +77,19 @@ impl Tally {
             let r = solver
                 .solve(&fk(chain, q), None, &opts, &mut out)
                 .expect("the target is a rigid pose");
+            if let Some(answers) = answers {
+                let bits: Vec<String> = out
+                    .iter()
+                    .chain(&[r.position_error, r.orientation_error])
+                    .map(|x| format!("{:016x}", x.to_bits()))
+                    .collect();
+                answers.push_str(&format!(
+                    "{} {} {}\n",
+                    r.status.name(),
+                    r.iterations,
+                    bits.join(" ")
+                ));
+            }
             self.targets += 1;
             self.iterations += r.iterations;
             self.converged += usize::from(r.success());
@@ -98,6 +115,8 @@ impl Tally {
 }
 
 fn main() {
+    let dump = std::env::args().nth(1);
+    let mut answers = dump.as_ref().map(|_| String::new());
     let ur5 = common::ur5();
     // hot_loop's configurations.
     let hot: Vec<Vec<f64>> = (0..1000)
@@ -108,19 +127,22 @@ fn main() {
         })
         .collect();
     let mut tally = Tally::default();
-    tally.run(&ur5, &hot);
+    tally.run(&ur5, &hot, &mut answers);
     tally.print("ur5");
     let mut rng = SplitMix64::new(7);
     let mut tally = Tally::default();
-    tally.run(&ur5, &uniform(&mut rng, 2000, 6, TAU));
+    tally.run(&ur5, &uniform(&mut rng, 2000, 6, TAU), &mut answers);
     tally.print("ur5b");
     for n in [6, 7] {
         let mut tally = Tally::default();
         for _ in 0..10 {
             let arm = random_arm(&mut rng, n);
             let qs = uniform(&mut rng, 100, n, PI);
-            tally.run(&arm, &qs);
+            tally.run(&arm, &qs, &mut answers);
         }
         tally.print(&format!("r{n}"));
+    }
+    if let (Some(path), Some(answers)) = (dump, answers) {
+        std::fs::write(&path, answers).expect("the answers' file can be written");
     }
 }

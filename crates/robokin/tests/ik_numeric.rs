@@ -331,3 +331,53 @@ fn a_solver_after_others_of_its_thread_answers_as_a_fresh_one() {
         }
     }
 }
+
+/// The error norms an outcome reports are those of the configuration it returns (the search
+/// keeps the error of its best configuration instead of a last forward kinematics): on arms
+/// with limits and without (whose answers are wrapped into (−π, π]), converged or not, the
+/// position error bit for bit and the orientation error to its rounding, against the pose of
+/// the returned configuration computed here.
+#[test]
+fn the_reported_errors_are_those_of_the_answer() {
+    let mut rng = SplitMix64::new(41);
+    let planar = planar_2r(1.0, 0.8);
+    let mut arms: Vec<Chain> = (0..6)
+        .map(|k| random_arm(&mut rng, 6 + k % 2, [None, Some(2.0), Some(7.0)][k % 3]))
+        .collect();
+    arms.push(planar);
+    let (mut unlimited, mut failed) = (0, 0);
+    for chain in &arms {
+        let mut s = solver(chain);
+        let mut q = vec![0.0; chain.n()];
+        for k in 0..30 {
+            let mut target = fk(chain, &random_q(&mut rng, chain));
+            if k % 5 == 4 {
+                // Out of reach: the attempts stall and the best is polished.
+                target.p[0] += 3.0;
+            }
+            let out = s.solve(&target, None, &Options::default(), &mut q).unwrap();
+            failed += usize::from(!out.success());
+            unlimited += usize::from(chain.joints()[0].limits.is_none());
+            let pose = fk(chain, &q);
+            let (dp, dr) = distance(&pose, &target);
+            if chain.n() == 2 {
+                // The planar arm's mask: x and y only.
+                let d =
+                    ((target.p[0] - pose.p[0]).powi(2) + (target.p[1] - pose.p[1]).powi(2)).sqrt();
+                assert_eq!(out.position_error, d);
+                assert_eq!(out.orientation_error, 0.0);
+                continue;
+            }
+            assert_eq!(out.position_error, dp, "{out:?}");
+            assert!(
+                (out.orientation_error - dr).abs() <= 1e-15 * dr,
+                "{} against {dr}",
+                out.orientation_error
+            );
+        }
+    }
+    assert!(
+        failed >= 30 && unlimited >= 60,
+        "{failed} failed, {unlimited} unlimited"
+    );
+}

@@ -234,6 +234,13 @@ impl Kinematics<'_> {
 pub struct Solver<'c> {
     kin: Kinematics<'c>,
     weights: [f64; 6],
+    /// Every weight is 1 (the full pose, the default mask): the step and the merit skip
+    /// the products by them.
+    unit_weights: bool,
+    /// The error `[p* − p; log(R* Rᵀ)]` at `self.w.q` as the last attempt left it, and at
+    /// `self.w.best` (`None` when it is not known: the closed form's answer).
+    e: [f64; 6],
+    e_best: Option<[f64; 6]>,
     /// More joints than the task's generic rank: steer the null space towards `pref`.
     redundant: bool,
     /// The vectors (see [`work`]).
@@ -295,6 +302,9 @@ impl<'c> Solver<'c> {
         Ok(Solver {
             kin,
             weights,
+            unit_weights: weights == [1.0; 6],
+            e: [0.0; 6],
+            e_best: None,
             redundant: n > task_rank,
             w: Work::for_joints(n, &joint),
             jjt: [0.0; 36],
@@ -446,6 +456,7 @@ impl<'c> Solver<'c> {
             None => self.w.pref.copy_from_slice(&self.w.middle),
         }
         let closed_form = self.nearest_closed_form(target);
+        self.e_best = None;
         if closed_form {
             let (pe, oe, off_task) = self.finish(target, opts.tol, out);
             if pe <= opts.tol && oe <= opts.tol {
@@ -484,6 +495,7 @@ impl<'c> Solver<'c> {
             if f < best_f || end == End::Converged {
                 best_f = f;
                 self.w.best.copy_from_slice(&self.w.q);
+                self.e_best = Some(self.e);
             }
             match end {
                 End::Converged => {
@@ -502,6 +514,7 @@ impl<'c> Solver<'c> {
             iterations += used;
             if f <= best_f {
                 self.w.best.copy_from_slice(&self.w.q);
+                self.e_best = Some(self.e);
             }
             converged = end == End::Converged;
         }
@@ -525,15 +538,23 @@ impl<'c> Solver<'c> {
     }
 
     /// Writes `self.w.best` into `out`, unlimited revolute joints wrapped into (−π, π], and
-    /// returns its error norms and whether it is off the task by more than `tol`.
+    /// returns its error norms and whether it is off the task by more than `tol`. The error
+    /// is the search's own at `best` (`self.e_best`: the tool pose of the same forward pass)
+    /// unless the wrap moved a joint or it is not known; then a forward kinematics.
     fn finish(&mut self, target: &Transform, tol: f64, out: &mut [f64]) -> (f64, f64, bool) {
+        let mut wrapped = false;
         for (i, x) in self.w.best.iter_mut().enumerate() {
             if self.w.wraps[i] {
-                *x = analytic::wrap(*x);
+                let y = analytic::wrap(*x);
+                wrapped |= y != *x;
+                *x = y;
             }
         }
         out[..self.w.best.len()].copy_from_slice(&self.w.best);
-        let e = pose_error(target, &self.kin.fk(&self.w.best));
+        let e = match self.e_best {
+            Some(e) if !wrapped => e,
+            _ => pose_error(target, &self.kin.fk(&self.w.best)),
+        };
         let (pe, oe) = self.error_norms(&e);
         let (po, oo) = self.off_task_norms(&e);
         (pe, oe, po > tol || oo > tol)

@@ -58,7 +58,7 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
             *x = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
         }
     }
-    let w = rotation_log(&m);
+    let w = rotation_error(&m);
     [
         target.p[0] - t.p[0],
         target.p[1] - t.p[1],
@@ -69,18 +69,59 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
     ]
 }
 
+/// Below this `‖vee(M − Mᵀ)‖² / 4 = sin² θ` (θ < 0.01 rad), [`rotation_error`] takes its
+/// angle from the series of `asin` instead of `atan2`.
+const SERIES_SIN2: f64 = 1e-4;
+
+/// `log(m)` as [`rotation_log`], near the identity without its `atan2`: there
+/// `θ / sin θ = asin(s) / s = 1 + s²/6 + 3 s⁴/40 + 5 s⁶/112 + O(s⁸)` (`s = sin θ`, the norm
+/// of the skew part `w = vee(M − Mᵀ)/2 = s k`), whose first omitted term is below
+/// `35 s⁸/1152 < 4·10⁻¹⁸` for `s² < 10⁻⁴`, under the rounding of the result. The last
+/// iterations of a converging attempt (about a third of them) are there.
+pub(super) fn rotation_error(m: &[[f64; 3]; 3]) -> [f64; 3] {
+    let w = [
+        0.5 * (m[2][1] - m[1][2]),
+        0.5 * (m[0][2] - m[2][0]),
+        0.5 * (m[1][0] - m[0][1]),
+    ];
+    let s2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    // cos θ > 0: the small angle, not a near half turn (whose skew part is small too).
+    if s2 < SERIES_SIN2 && m[0][0] + m[1][1] + m[2][2] > 1.0 {
+        let k = 1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0)));
+        return [k * w[0], k * w[1], k * w[2]];
+    }
+    rotation_log(m)
+}
+
 /// Projects `x` into the box `[lower, upper]`. A revolute joint whose limits span a full turn
 /// or more (`turns`) is first moved by whole turns, the same pose, rather than stopped at a
 /// wall it could pass (a UR's ±2π).
-pub(super) fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64], turns: &[bool]) {
+/// Returns whether it moved any value.
+pub(super) fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64], turns: &[bool]) -> bool {
     const TURN: f64 = 2.0 * PI;
+    let mut moved = false;
     for (((xi, &lo), &hi), &turn) in x.iter_mut().zip(lower).zip(upper).zip(turns) {
-        if turn && *xi > hi {
-            *xi -= TURN * ((*xi - hi) / TURN).ceil();
-        } else if turn && *xi < lo {
-            *xi += TURN * ((lo - *xi) / TURN).ceil();
+        if *xi > hi || *xi < lo {
+            moved = true;
+            if turn && *xi > hi {
+                *xi -= TURN * ((*xi - hi) / TURN).ceil();
+            } else if turn && *xi < lo {
+                *xi += TURN * ((lo - *xi) / TURN).ceil();
+            }
+            *xi = xi.clamp(lo, hi);
         }
-        *xi = xi.clamp(lo, hi);
+    }
+    moved
+}
+
+/// Entry `(i, k)` of the symmetric `n × n` matrix `a` of which only the lower triangle is
+/// set.
+#[inline(always)]
+fn sym(a: &[f64], n: usize, i: usize, k: usize) -> f64 {
+    if k <= i {
+        a[i * n + k]
+    } else {
+        a[k * n + i]
     }
 }
 
@@ -115,47 +156,71 @@ impl Solver<'_> {
         (part(0..3), part(3..6))
     }
 
-    pub(super) fn merit(&self, e: &[f64; 6]) -> f64 {
-        0.5 * (0..6).map(|r| self.weights[r] * e[r] * e[r]).sum::<f64>()
-    }
-
-    pub(super) fn converged(&self, e: &[f64; 6], tol: f64) -> bool {
+    /// The merit `F = ½ eᵀ W e` of `e` and whether both its error norms are at most `tol`.
+    /// With unit weights (the full pose) the six squares serve both, summed in the order of
+    /// the general case (the same bits).
+    #[inline(always)]
+    pub(super) fn evaluate(&self, e: &[f64; 6], tol: f64) -> (f64, bool) {
+        if self.unit_weights {
+            let sq = e.map(|x| x * x);
+            let position = sq[0] + sq[1] + sq[2];
+            let orientation = sq[3] + sq[4] + sq[5];
+            let f = 0.5 * (((position + sq[3]) + sq[4]) + sq[5]);
+            return (f, position.sqrt() <= tol && orientation.sqrt() <= tol);
+        }
+        let f = 0.5 * (0..6).map(|r| self.weights[r] * e[r] * e[r]).sum::<f64>();
         let (pe, oe) = self.error_norms(e);
-        pe <= tol && oe <= tol
+        (f, pe <= tol && oe <= tol)
     }
 
-    /// `A = Jᵀ W J` and `g = Jᵀ W e` from `self.w.jac` (the Jacobian at `self.w.q`) and `e`.
+    /// `A = Jᵀ W J` (its lower triangle, `k ≤ i`: all that the Cholesky kernel and
+    /// [`sym`] read) and `g = Jᵀ W e` from `self.w.jac` (the Jacobian at `self.w.q`) and `e`.
     /// `n` is the chain's joint count (a constant in [`Solver::attempt`]'s copies).
     #[inline(always)]
     pub(super) fn normal_equations(&mut self, n: usize, e: &[f64; 6]) {
-        let (jac, w) = (&self.w.jac[..6 * n], &self.weights);
+        if self.unit_weights {
+            // `1 × x` is `x`: the products by the weights fold away.
+            self.normal_equations_by(n, e, |_| 1.0);
+        } else {
+            let w = self.weights;
+            self.normal_equations_by(n, e, |r| w[r]);
+        }
+    }
+
+    /// [`Solver::normal_equations`] with the weight of row `r` `weight(r)`.
+    #[inline(always)]
+    fn normal_equations_by(&mut self, n: usize, e: &[f64; 6], weight: impl Fn(usize) -> f64) {
+        let jac = &self.w.jac[..6 * n];
         let (a, g) = (&mut self.w.a[..n * n], &mut self.w.g[..n]);
         // Each entry sums its row terms `(w_r J_ri) J_rk` in the order r = 0..5, row by row:
         // `w_r J_ri` once per row and joint, and the inner loop along a row of `J` and of `A`.
-        a.fill(0.0);
-        g.fill(0.0);
-        for r in 0..6 {
+        // Row 0 sets the sums (`0 + x` is `x`), the others add to them.
+        let j0 = &jac[..n];
+        for i in 0..n {
+            let wji = weight(0) * j0[i];
+            g[i] = wji * e[0];
+            for k in 0..=i {
+                a[i * n + k] = wji * j0[k];
+            }
+        }
+        for r in 1..6 {
             let jr = &jac[r * n..(r + 1) * n];
             for i in 0..n {
-                let wji = w[r] * jr[i];
+                let wji = weight(r) * jr[i];
                 g[i] += wji * e[r];
                 for k in 0..=i {
                     a[i * n + k] += wji * jr[k];
                 }
             }
         }
-        for i in 0..n {
-            for k in 0..i {
-                a[k * n + i] = a[i * n + k];
-            }
-        }
     }
 
     /// The damped step `h = (A + λ I)⁻¹ g`, solved again with the joints held that sit at a
     /// limit and would be pushed through it (the active set of the box constraints), so that
-    /// the others still move. False when the system is not positive definite.
+    /// the others still move. `None` when the system is not positive definite, else whether
+    /// a joint was held. Reads and writes the lower triangles only.
     #[inline(always)]
-    pub(super) fn damped_step(&mut self, n: usize, lambda: f64) -> bool {
+    pub(super) fn damped_step(&mut self, n: usize, lambda: f64) -> Option<bool> {
         let (m, h, held) = (
             &mut self.w.m[..n * n],
             &mut self.w.h[..n],
@@ -163,10 +228,11 @@ impl Solver<'_> {
         );
         let (a, g, q) = (&self.w.a[..n * n], &self.w.g[..n], &self.w.q[..n]);
         let (lower, upper) = (&self.w.lower[..n], &self.w.upper[..n]);
+        let mut any = false;
         for pass in 0..2 {
-            m.copy_from_slice(a);
             for i in 0..n {
-                m[i * n + i] += lambda;
+                m[i * n..i * n + i].copy_from_slice(&a[i * n..i * n + i]);
+                m[i * n + i] = a[i * n + i] + lambda;
             }
             h.copy_from_slice(g);
             if pass == 1 {
@@ -181,10 +247,9 @@ impl Solver<'_> {
             }
             // The inlined kernel, so that a constant `n` unrolls it.
             if cholesky_solve_lanes(m, n, h, 0.0) != 0 {
-                return false;
+                return None;
             }
             if pass == 0 {
-                let mut any = false;
                 for i in 0..n {
                     held[i] = (q[i] <= lower[i] && h[i] < 0.0) || (q[i] >= upper[i] && h[i] > 0.0);
                     any |= held[i];
@@ -194,7 +259,37 @@ impl Solver<'_> {
                 }
             }
         }
-        true
+        Some(any)
+    }
+
+    /// The decrease of `F` that the linear model predicts for the step from `self.w.q` to
+    /// `self.w.trial`, `L(0) − L(d) = dᵀ g − ½ dᵀ A d` (`d = trial − q`). When `d` is the
+    /// damped step `h` itself (`solved`: no clamp, no held joint, no null-space part),
+    /// `(A + λ I) h = g` gives `A h = g − λ h` and so `½ (hᵀ g + λ hᵀ h)`: two dot products
+    /// instead of a matrix–vector product (Madsen, Nielsen and Tingleff, eq. 3.14, note).
+    #[inline(always)]
+    fn predicted_decrease(&self, n: usize, lambda: f64, solved: bool) -> f64 {
+        let (a, g) = (&self.w.a[..n * n], &self.w.g[..n]);
+        if solved {
+            let h = &self.w.h[..n];
+            let (mut hg, mut hh) = (0.0, 0.0);
+            for i in 0..n {
+                hg += h[i] * g[i];
+                hh += h[i] * h[i];
+            }
+            return 0.5 * (hg + lambda * hh);
+        }
+        let (trial, q) = (&self.w.trial[..n], &self.w.q[..n]);
+        let mut predicted = 0.0;
+        for i in 0..n {
+            let d = trial[i] - q[i];
+            let mut ad = 0.0;
+            for k in 0..n {
+                ad += sym(a, n, i, k) * (trial[k] - q[k]);
+            }
+            predicted += d * (g[i] - 0.5 * ad);
+        }
+        predicted
     }
 
     /// `self.w.null = ½ N (q_pref − q)` at the current linearisation; false when the projection
@@ -288,9 +383,10 @@ impl Solver<'_> {
     ) -> (End, usize, f64) {
         clamp_into(&mut self.w.q, &self.w.lower, &self.w.upper, &self.w.turns);
         let e = pose_error(target, &self.kin.jacobian(&self.w.q, &mut self.w.jac));
+        self.e = e;
         self.normal_equations(n, &e);
-        let mut f = self.merit(&e);
-        if self.converged(&e, opts.tol) {
+        let (mut f, converged) = self.evaluate(&e, opts.tol);
+        if converged {
             return (End::Converged, 0, f);
         }
         let max_diag = (0..n).fold(0.0f64, |m, i| m.max(self.w.a[i * n + i]));
@@ -303,14 +399,14 @@ impl Solver<'_> {
         // Whether the next trial may carry the null-space step (see the module notes).
         let mut with_null = false;
         for it in 1..=opts.max_iterations {
-            if !self.damped_step(n, lambda) {
+            let Some(held) = self.damped_step(n, lambda) else {
                 lambda *= nu;
                 nu *= 2.0;
                 if lambda > lambda_max {
                     return (End::Stalled, it, f);
                 }
                 continue;
-            }
+            };
             let null = with_null && f > NULL_SPACE_MIN_F && self.null_step();
             if null {
                 for i in 0..n {
@@ -320,7 +416,7 @@ impl Solver<'_> {
             for i in 0..n {
                 self.w.trial[i] = self.w.q[i] + self.w.h[i];
             }
-            clamp_into(
+            let clamped = clamp_into(
                 &mut self.w.trial,
                 &self.w.lower,
                 &self.w.upper,
@@ -329,25 +425,14 @@ impl Solver<'_> {
             // The trial's Jacobian comes with its pose, ready for when the step is taken.
             let tool = self.kin.jacobian(&self.w.trial, &mut self.w.jac_trial);
             let e_trial = pose_error(target, &tool);
-            let f_trial = self.merit(&e_trial);
-            if self.converged(&e_trial, opts.tol) {
+            let (f_trial, converged) = self.evaluate(&e_trial, opts.tol);
+            if converged {
                 self.w.q.copy_from_slice(&self.w.trial);
+                self.e = e_trial;
                 return (End::Converged, it, f_trial);
             }
             if f_trial < f {
-                // Predicted decrease of the linear model for the step actually taken (after
-                // the clamp): dᵀ g − ½ dᵀ A d.
-                let (a, g) = (&self.w.a[..n * n], &self.w.g[..n]);
-                let (trial, q) = (&self.w.trial[..n], &self.w.q[..n]);
-                let mut predicted = 0.0;
-                for i in 0..n {
-                    let d = trial[i] - q[i];
-                    let mut ad = 0.0;
-                    for k in 0..n {
-                        ad += a[i * n + k] * (trial[k] - q[k]);
-                    }
-                    predicted += d * (g[i] - 0.5 * ad);
-                }
+                let predicted = self.predicted_decrease(n, lambda, !(clamped || held || null));
                 let rho = if predicted > 0.0 {
                     (f - f_trial) / predicted
                 } else {
@@ -362,6 +447,7 @@ impl Solver<'_> {
                 nu = 2.0;
                 std::mem::swap(&mut self.w.q, &mut self.w.trial);
                 std::mem::swap(&mut self.w.jac, &mut self.w.jac_trial);
+                self.e = e_trial;
                 self.normal_equations(n, &e_trial);
                 f = f_trial;
                 with_null = self.redundant && !polish;
@@ -394,5 +480,113 @@ impl Solver<'_> {
             }
         }
         (End::OutOfIterations, opts.max_iterations, f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{chain_from_dh, Convention, DhRow};
+    use crate::spatial::norm;
+
+    /// `exp(θ k)` by Rodrigues' formula, written here as an independent check.
+    fn rodrigues(k: [f64; 3], theta: f64) -> [[f64; 3]; 3] {
+        let (s, c) = theta.sin_cos();
+        let mut r = [[0.0; 3]; 3];
+        for (i, row) in r.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = (1.0 - c) * k[i] * k[j] + if i == j { c } else { 0.0 };
+            }
+        }
+        let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
+        for (i, row) in r.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x += s * skew[i][j];
+            }
+        }
+        r
+    }
+
+    /// Below and above the series' threshold (θ = 0.01), and beside a half turn, where the
+    /// skew part is small too: the angle and axis of Rodrigues' rotation, and the bits of
+    /// `rotation_log` up to a few units in the last place.
+    #[test]
+    fn the_rotation_error_is_the_log_near_the_identity_and_elsewhere() {
+        let k = {
+            let v = [0.3, -0.5, 0.81];
+            let l = norm(v);
+            v.map(|x| x / l)
+        };
+        for theta in [
+            0.0,
+            1e-12,
+            1e-7,
+            1e-4,
+            3e-3,
+            0.0099,
+            0.01,
+            0.0101,
+            0.3,
+            2.0,
+            3.1,
+            PI - 1e-4,
+        ] {
+            let m = rodrigues(k, theta);
+            let (ours, log) = (rotation_error(&m), rotation_log(&m));
+            for i in 0..3 {
+                let ulps = 4.0 * f64::EPSILON * theta;
+                assert!(
+                    (ours[i] - log[i]).abs() <= ulps,
+                    "θ {theta}: {ours:?} {log:?}"
+                );
+                assert!(
+                    (ours[i] - theta * k[i]).abs() <= 1e-14 * theta.max(1e-300) + 1e-300,
+                    "θ {theta}: {ours:?}"
+                );
+            }
+        }
+    }
+
+    /// For a step the clamp left alone, `½ (hᵀ g + λ hᵀ h)` is `dᵀ g − ½ dᵀ A d` up to the
+    /// rounding of the solve, at every damping from Gauss–Newton's to gradient descent's.
+    #[test]
+    fn the_predicted_decrease_of_a_solved_step_is_the_linear_models() {
+        let rows: Vec<DhRow> = [(0.3, 0.2, 1.1), (0.5, -0.1, -0.4), (0.0, 0.4, 0.9)]
+            .iter()
+            .cycle()
+            .take(6)
+            .enumerate()
+            .map(|(i, &(d, a, alpha))| DhRow {
+                kind: Some(JointKind::Revolute),
+                theta: 0.3 * i as f64,
+                d,
+                a,
+                alpha,
+                limits: None,
+                name: String::new(),
+            })
+            .collect();
+        let id = Transform::IDENTITY;
+        let chain = chain_from_dh(&rows, Convention::Standard, id, id).unwrap();
+        let target = fk(&chain, &[0.5, -0.2, 0.9, 1.4, -0.6, 0.1]);
+        let mut s = Solver::new(&chain, [1.0; 6], 6).unwrap();
+        s.w.q.copy_from_slice(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
+        let e = pose_error(&target, &s.kin.jacobian(&s.w.q, &mut s.w.jac));
+        s.normal_equations(6, &e);
+        for lambda in [1e-9, 1e-3, 0.1, 10.0] {
+            assert_eq!(s.damped_step(6, lambda), Some(false));
+            for i in 0..6 {
+                s.w.trial[i] = s.w.q[i] + s.w.h[i];
+            }
+            let (solved, general) = (
+                s.predicted_decrease(6, lambda, true),
+                s.predicted_decrease(6, lambda, false),
+            );
+            assert!(solved > 0.0, "λ {lambda}: {solved}");
+            assert!(
+                (solved - general).abs() <= 1e-9 * solved,
+                "λ {lambda}: {solved} against {general}"
+            );
+        }
     }
 }
