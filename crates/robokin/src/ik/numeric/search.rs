@@ -246,7 +246,7 @@ impl Solver<'_> {
                 }
             }
             // The inlined kernel, so that a constant `n` unrolls it.
-            if cholesky_solve_lanes(m, n, h, 0.0) != 0 {
+            if !super::small::cholesky_solve_small(m, n, h) {
                 return None;
             }
             if pass == 0 {
