@@ -192,24 +192,23 @@ impl Solver<'_> {
     fn normal_equations_by(&mut self, n: usize, e: &[f64; 6], weight: impl Fn(usize) -> f64) {
         let jac = &self.w.jac[..6 * n];
         let (a, g) = (&mut self.w.a[..n * n], &mut self.w.g[..n]);
-        // Each entry sums its row terms `(w_r J_ri) J_rk` in the order r = 0..5, row by row:
-        // `w_r J_ri` once per row and joint, and the inner loop along a row of `J` and of `A`.
-        // Row 0 sets the sums (`0 + x` is `x`), the others add to them.
-        let j0 = &jac[..n];
+        // Entry by entry, its six row terms `(w_r J_ri) J_rk` summed in a register in the
+        // order r = 0..5, with `w_r J_ri` once per joint `i`; the loop over `k` runs over `0..n`
+        // with the triangle chosen by a test, so that a constant `n` unrolls it (see `small`).
         for i in 0..n {
-            let wji = weight(0) * j0[i];
-            g[i] = wji * e[0];
-            for k in 0..=i {
-                a[i * n + k] = wji * j0[k];
+            let wj: [f64; 6] = std::array::from_fn(|r| weight(r) * jac[r * n + i]);
+            let mut gi = wj[0] * e[0];
+            for r in 1..6 {
+                gi += wj[r] * e[r];
             }
-        }
-        for r in 1..6 {
-            let jr = &jac[r * n..(r + 1) * n];
-            for i in 0..n {
-                let wji = weight(r) * jr[i];
-                g[i] += wji * e[r];
-                for k in 0..=i {
-                    a[i * n + k] += wji * jr[k];
+            g[i] = gi;
+            for k in 0..n {
+                if k <= i {
+                    let mut s = wj[0] * jac[k];
+                    for r in 1..6 {
+                        s += wj[r] * jac[r * n + k];
+                    }
+                    a[i * n + k] = s;
                 }
             }
         }
