@@ -152,22 +152,67 @@ pub(crate) fn jacobian_lanes<R: Real>(
     frame: Frame,
     out: &mut [R],
 ) -> Transform<R> {
-    let n = chain.n();
-    // Six row slices of length n: indexing them by a joint index needs no bounds checks.
+    let tool = joint_axes_lanes(chain, q, out);
+    jacobian_columns_lanes(chain, &tool, frame, out);
+    tool
+}
+
+/// The six rows of a 6 × n matrix, row-major in `out[..6 n]`, as slices of length `n`:
+/// indexing them by a joint index needs no bounds checks.
+#[inline(always)]
+fn six_rows<R>(out: &mut [R], n: usize) -> [&mut [R]; 6] {
     let (v, w) = out[..6 * n].split_at_mut(3 * n);
     let (vx, rest) = v.split_at_mut(n);
     let (vy, vz) = rest.split_at_mut(n);
     let (wx, rest) = w.split_at_mut(n);
     let (wy, wz) = rest.split_at_mut(n);
+    [vx, vy, vz, wx, wy, wz]
+}
+
+/// The first pass of [`jacobian_into`]: each joint's origin `o_i` (rows 0–2 of its column)
+/// and axis `z_i` (rows 3–5) in the base frame, parked in `out[..6 n]` until the tool point
+/// is known; returns the tool pose (the bits of [`fk`]). [`jacobian_columns`] then makes the
+/// Jacobian of them: a search that needs the pose of every trial and the Jacobian of the
+/// trials it takes calls the second only for those.
+#[inline]
+pub(crate) fn joint_axes_into(chain: &Chain, q: &[f64], out: &mut [f64]) -> Transform {
+    check_len(chain, q);
+    joint_axes_lanes(chain, q, out)
+}
+
+/// [`joint_axes_into`] on `R`'s lanes (`q.len() == chain.n()`, unchecked).
+#[inline(always)]
+fn joint_axes_lanes<R: Real>(chain: &Chain, q: &[R], out: &mut [R]) -> Transform<R> {
+    let n = chain.n();
+    let [vx, vy, vz, wx, wy, wz] = six_rows(out, n);
     let mut t = Transform::splat(chain.base());
-    // First pass: each axis and its origin, parked in the column until the tool point is known.
     for i in 0..n {
         t = chain.joint_to_base(i, &t, q[i]);
         let z = t.z_axis();
         (vx[i], vy[i], vz[i]) = (t.p[0], t.p[1], t.p[2]);
         (wx[i], wy[i], wz[i]) = (z[0], z[1], z[2]);
     }
-    let tool = t.compose(&Transform::splat(chain.tip_to_tool()));
+    t.compose(&Transform::splat(chain.tip_to_tool()))
+}
+
+/// The second pass of [`jacobian_into`]: the joints' origins and axes that
+/// [`joint_axes_into`] left in `out[..6 n]` turned in place into the Jacobian's columns in
+/// `frame`, `tool` the tool pose it returned: the bits of [`jacobian_into`].
+#[inline]
+pub(crate) fn jacobian_columns(chain: &Chain, tool: &Transform, frame: Frame, out: &mut [f64]) {
+    jacobian_columns_lanes(chain, tool, frame, out);
+}
+
+/// [`jacobian_columns`] on `R`'s lanes.
+#[inline(always)]
+fn jacobian_columns_lanes<R: Real>(
+    chain: &Chain,
+    tool: &Transform<R>,
+    frame: Frame,
+    out: &mut [R],
+) {
+    let n = chain.n();
+    let [vx, vy, vz, wx, wy, wz] = six_rows(out, n);
     let p = tool.p;
     for (i, joint) in chain.joints().iter().enumerate().take(n) {
         let o = [vx[i], vy[i], vz[i]];
@@ -183,7 +228,6 @@ pub(crate) fn jacobian_lanes<R: Real>(
         (vx[i], vy[i], vz[i]) = (lin[0], lin[1], lin[2]);
         (wx[i], wy[i], wz[i]) = (ang[0], ang[1], ang[2]);
     }
-    tool
 }
 
 /// The tool twist `[v; ω] = J q̇` in one pass, without forming `J`:

@@ -59,7 +59,7 @@ use super::redundant::{FreeSolutions, Redundant};
 use crate::coupled::{Coupled, CoupledWorkspace};
 pub use crate::errors::IkError;
 use crate::errors::InputError;
-use crate::kinematics::{fk, jacobian_into, Frame};
+use crate::kinematics::{fk, jacobian_columns, jacobian_into, joint_axes_into, Frame};
 use crate::linalg::cholesky_solve;
 use crate::model::{sample_range, Chain, JointKind};
 use crate::rng::SplitMix64;
@@ -226,6 +226,24 @@ impl Kinematics<'_> {
         match self {
             Kinematics::Chain(c) => jacobian_into(c, q, Frame::Base, out),
             Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
+        }
+    }
+
+    /// The tool pose, and in `out` what [`Kinematics::columns`] makes the base-frame
+    /// Jacobian of: a chain's joint axes and origins, a coupled chain's Jacobian itself.
+    #[inline(always)]
+    fn axes(&mut self, q: &[f64], out: &mut [f64]) -> Transform {
+        match self {
+            Kinematics::Chain(c) => joint_axes_into(c, q, out),
+            Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
+        }
+    }
+
+    /// Completes the Jacobian in `out` that [`Kinematics::axes`] began (`tool` its pose).
+    #[inline(always)]
+    fn columns(&self, tool: &Transform, out: &mut [f64]) {
+        if let Kinematics::Chain(c) = self {
+            jacobian_columns(c, tool, Frame::Base, out);
         }
     }
 }

@@ -421,8 +421,9 @@ impl Solver<'_> {
                 &self.w.upper,
                 &self.w.turns,
             );
-            // The trial's Jacobian comes with its pose, ready for when the step is taken.
-            let tool = self.kin.jacobian(&self.w.trial, &mut self.w.jac_trial);
+            // The trial's pose, with the joint axes that its Jacobian is made of when the
+            // step is taken (rejected and converging trials need none: about a fifth).
+            let tool = self.kin.axes(&self.w.trial, &mut self.w.jac_trial);
             let e_trial = pose_error(target, &tool);
             let (f_trial, converged) = self.evaluate(&e_trial, opts.tol);
             if converged {
@@ -445,6 +446,7 @@ impl Solver<'_> {
                 lambda = lambda.max(f64::MIN_POSITIVE);
                 nu = 2.0;
                 std::mem::swap(&mut self.w.q, &mut self.w.trial);
+                self.kin.columns(&tool, &mut self.w.jac_trial);
                 std::mem::swap(&mut self.w.jac, &mut self.w.jac_trial);
                 self.e = e_trial;
                 self.normal_equations(n, &e_trial);
@@ -543,6 +545,40 @@ mod tests {
                     "θ {theta}: {ours:?}"
                 );
             }
+        }
+    }
+
+    /// The search's Jacobian in two passes (the axes for every trial, the columns for the
+    /// taken ones) is the one-pass Jacobian's, bit for bit, in both frames, and the pose
+    /// returned is the forward kinematics'.
+    #[test]
+    fn the_jacobian_in_two_passes_is_the_one_pass_jacobian() {
+        use crate::kinematics::{jacobian_columns, joint_axes_into};
+        let rows: Vec<DhRow> = (0..7)
+            .map(|i| DhRow {
+                kind: Some(if i == 2 {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                }),
+                theta: 0.4 * i as f64 - 1.0,
+                d: 0.1 + 0.05 * i as f64,
+                a: 0.3 - 0.07 * i as f64,
+                alpha: 1.3 - 0.5 * i as f64,
+                limits: None,
+                name: String::new(),
+            })
+            .collect();
+        let tool = Transform::rot_x(0.4).compose(&Transform::translation([0.1, -0.2, 0.3]));
+        let chain = chain_from_dh(&rows, Convention::Standard, tool.inverse(), tool).unwrap();
+        let q = [0.3, -1.2, 0.25, 2.0, -0.7, 1.1, 3.0];
+        for frame in [Frame::Base, Frame::Tool] {
+            let (mut one, mut two) = ([0.0; 42], [0.0; 42]);
+            let t1 = jacobian_into(&chain, &q, frame, &mut one);
+            let t2 = joint_axes_into(&chain, &q, &mut two);
+            jacobian_columns(&chain, &t2, frame, &mut two);
+            assert_eq!((one, t1), (two, t2), "{frame:?}");
+            assert_eq!(t2, fk(&chain, &q));
         }
     }
 
