@@ -1,6 +1,7 @@
 //! One attempt of the search: damped Gauss–Newton steps with Nielsen's damping rule, the
 //! box of the joint limits, the null-space pull of a redundant arm.
 
+use super::small::cholesky_solve_small;
 use super::*;
 
 /// The initial damping relative to the largest diagonal entry of `Jᵀ W J` at the start of an
@@ -69,15 +70,28 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
     ]
 }
 
-/// Below this `‖vee(M − Mᵀ)‖² / 4 = sin² θ` (θ < 0.01 rad), [`rotation_error`] takes its
+/// Below this `‖vee(M − Mᵀ)‖² / 4 = sin² θ` (θ < 0.1 rad), [`rotation_error`] takes its
 /// angle from the series of `asin` instead of `atan2`.
-const SERIES_SIN2: f64 = 1e-4;
+const SERIES_SIN2: f64 = 1e-2;
+
+/// The coefficients `c_k = (2k)! / (4ᵏ (k!)² (2k + 1))` of `asin(s) / s = Σ c_k s²ᵏ`,
+/// k = 0 to 7.
+const ASIN_SERIES: [f64; 8] = [
+    1.0,
+    1.0 / 6.0,
+    3.0 / 40.0,
+    5.0 / 112.0,
+    35.0 / 1152.0,
+    63.0 / 2816.0,
+    231.0 / 13312.0,
+    143.0 / 10240.0,
+];
 
 /// `log(m)` as [`rotation_log`], near the identity without its `atan2`: there
-/// `θ / sin θ = asin(s) / s = 1 + s²/6 + 3 s⁴/40 + 5 s⁶/112 + O(s⁸)` (`s = sin θ`, the norm
-/// of the skew part `w = vee(M − Mᵀ)/2 = s k`), whose first omitted term is below
-/// `35 s⁸/1152 < 4·10⁻¹⁸` for `s² < 10⁻⁴`, under the rounding of the result. The last
-/// iterations of a converging attempt (about a third of them) are there.
+/// `θ / sin θ = asin(s) / s` ([`ASIN_SERIES`]; `s = sin θ`, the norm of the skew part
+/// `w = vee(M − Mᵀ)/2 = s k`), whose first omitted term, `c_8 s¹⁶ < 1.2·10⁻¹⁸` for
+/// `s² < 10⁻²`, is under the rounding of the result. The last iterations of a converging
+/// attempt are there.
 pub(super) fn rotation_error(m: &[[f64; 3]; 3]) -> [f64; 3] {
     let w = [
         0.5 * (m[2][1] - m[1][2]),
@@ -87,7 +101,7 @@ pub(super) fn rotation_error(m: &[[f64; 3]; 3]) -> [f64; 3] {
     let s2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     // cos θ > 0: the small angle, not a near half turn (whose skew part is small too).
     if s2 < SERIES_SIN2 && m[0][0] + m[1][1] + m[2][2] > 1.0 {
-        let k = 1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0)));
+        let k = ASIN_SERIES.iter().rev().fold(0.0, |k, &c| c + s2 * k);
         return [k * w[0], k * w[1], k * w[2]];
     }
     rotation_log(m)
@@ -228,24 +242,25 @@ impl Solver<'_> {
         let (a, g, q) = (&self.w.a[..n * n], &self.w.g[..n], &self.w.q[..n]);
         let (lower, upper) = (&self.w.lower[..n], &self.w.upper[..n]);
         let mut any = false;
+        // The entries of `A + λ I`, read by the kernel where it needs them (no copy).
+        let damped = |i: usize, k: usize| a[i * n + k] + if i == k { lambda } else { 0.0 };
         for pass in 0..2 {
-            for i in 0..n {
-                m[i * n..i * n + i].copy_from_slice(&a[i * n..i * n + i]);
-                m[i * n + i] = a[i * n + i] + lambda;
-            }
             h.copy_from_slice(g);
-            if pass == 1 {
+            // The inlined kernel, so that a constant `n` unrolls it; `m` takes the factor.
+            let solved = if pass == 0 {
+                cholesky_solve_small(damped, m, n, h)
+            } else {
+                // The held joints' rows and columns those of the identity, their steps 0.
                 for i in (0..n).filter(|&i| held[i]) {
-                    for k in 0..n {
-                        m[i * n + k] = 0.0;
-                        m[k * n + i] = 0.0;
-                    }
-                    m[i * n + i] = 1.0;
                     h[i] = 0.0;
                 }
-            }
-            // The inlined kernel, so that a constant `n` unrolls it.
-            if !super::small::cholesky_solve_small(m, n, h) {
+                let entry = |i: usize, k: usize| match (held[i] || held[k], i == k) {
+                    (false, _) => damped(i, k),
+                    (true, diagonal) => f64::from(u8::from(diagonal)),
+                };
+                cholesky_solve_small(entry, m, n, h)
+            };
+            if !solved {
                 return None;
             }
             if pass == 0 {
@@ -508,7 +523,7 @@ mod tests {
         r
     }
 
-    /// Below and above the series' threshold (θ = 0.01), and beside a half turn, where the
+    /// Below and above the series' threshold (θ = 0.1), and beside a half turn, where the
     /// skew part is small too: the angle and axis of Rodrigues' rotation, and the bits of
     /// `rotation_log` up to a few units in the last place.
     #[test]
@@ -524,9 +539,10 @@ mod tests {
             1e-7,
             1e-4,
             3e-3,
-            0.0099,
-            0.01,
-            0.0101,
+            0.03,
+            0.0999,
+            0.1,
+            0.1001,
             0.3,
             2.0,
             3.1,

@@ -8,14 +8,21 @@
 //! the triangular ones (`0..j`) stayed loops (callgrind, `hot_loop ik`: the damped step
 //! about 980 instructions before, see bench/README.md, round 5).
 
-/// Solves `a x = b` in place (`x` into `b`) for the symmetric `n × n` matrix `a` (row-major,
-/// its lower triangle read, overwritten by `L`); false when a pivot is not positive and
-/// finite (`a` not positive definite), `b` then unspecified.
+/// Solves `A x = b` in place (`x` into `b`) for the symmetric `n × n` matrix `A` whose
+/// entry `(i, k)`, `k ≤ i`, is `entry(i, k)` (read once each, as the factorisation reaches
+/// it: the damped matrix needs no copy), its factor `L` written into the lower triangle of
+/// `a` (row-major); false when a pivot is not positive and finite (`A` not positive
+/// definite), `b` then unspecified.
 #[inline(always)]
-pub(super) fn cholesky_solve_small(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+pub(super) fn cholesky_solve_small(
+    entry: impl Fn(usize, usize) -> f64,
+    a: &mut [f64],
+    n: usize,
+    b: &mut [f64],
+) -> bool {
     let (a, b) = (&mut a[..n * n], &mut b[..n]);
     for j in 0..n {
-        let mut d = a[j * n + j];
+        let mut d = entry(j, j);
         for k in 0..n {
             if k < j {
                 d -= a[j * n + k] * a[j * n + k];
@@ -28,7 +35,7 @@ pub(super) fn cholesky_solve_small(a: &mut [f64], n: usize, b: &mut [f64]) -> bo
         a[j * n + j] = d;
         for i in 0..n {
             if i > j {
-                let mut s = a[i * n + j];
+                let mut s = entry(i, j);
                 for k in 0..n {
                     if k < j {
                         s -= a[i * n + k] * a[j * n + k];
@@ -81,8 +88,14 @@ mod tests {
                     }
                 }
                 let rhs: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
-                let (mut a1, mut x1, mut a2, mut x2) = (a.clone(), rhs.clone(), a, rhs);
-                assert!(cholesky_solve_small(&mut a1, n, &mut x1));
+                let (mut l, mut x1) = (vec![0.0; n * n], rhs.clone());
+                let (mut a2, mut x2) = (a.clone(), rhs);
+                assert!(cholesky_solve_small(
+                    |i, k| a[i * n + k],
+                    &mut l,
+                    n,
+                    &mut x1
+                ));
                 assert_eq!(cholesky_solve_lanes(&mut a2, n, &mut x2, 0.0), 0);
                 assert_eq!(x1, x2, "n {n}, δ {delta}");
                 // A negative entry on the diagonal: not positive definite.
@@ -91,7 +104,12 @@ mod tests {
                     bad[i * n + i] = if i == n / 2 { -1.0 } else { 1.0 };
                 }
                 let (mut bad2, mut y1, mut y2) = (bad.clone(), x1.clone(), x1);
-                assert!(!cholesky_solve_small(&mut bad, n, &mut y1));
+                assert!(!cholesky_solve_small(
+                    |i, k| bad[i * n + k],
+                    &mut l,
+                    n,
+                    &mut y1
+                ));
                 assert_ne!(cholesky_solve_lanes(&mut bad2, n, &mut y2, 0.0), 0);
             }
         }
