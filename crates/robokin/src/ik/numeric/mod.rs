@@ -269,7 +269,6 @@ pub struct Solver<'c> {
     y: [f64; 6],
     /// The arm's closed form, used for full-pose targets (see [`Solver::with_closed_form`]).
     closed_form: Option<ClosedForm<'c>>,
-    solutions: Solutions,
     /// The scratch of a free-joint sweep ([`Solver::with_free_joint`] only).
     free_solutions: Option<Box<FreeSolutions>>,
 }
@@ -329,7 +328,6 @@ impl<'c> Solver<'c> {
             jjt: [0.0; 36],
             y: [0.0; 6],
             closed_form: None,
-            solutions: Solutions::default(),
             free_solutions: None,
         })
     }
@@ -344,6 +342,7 @@ impl<'c> Solver<'c> {
         let full_pose = !analytic.family().reduced() && self.weights.iter().all(|&w| w > 0.0);
         if full_pose {
             self.closed_form = Some(ClosedForm::Arm(analytic));
+            self.w.solutions.get_or_insert_with(Box::default);
         }
         self
     }
@@ -379,12 +378,9 @@ impl<'c> Solver<'c> {
         match self.closed_form {
             None => return false,
             Some(ClosedForm::Arm(analytic)) => {
-                analytic.solve(
-                    target,
-                    analytic::Options { limits: true },
-                    &mut self.solutions,
-                );
-                for sol in self.solutions.as_slice().iter().filter(|s| s.exact) {
+                let solutions = self.w.solutions.as_deref_mut().expect("made with the form");
+                analytic.solve(target, analytic::Options { limits: true }, solutions);
+                for sol in solutions.as_slice().iter().filter(|s| s.exact) {
                     near.visit(&sol.q[..self.w.q.len()], &mut best_d);
                 }
             }

@@ -243,7 +243,13 @@ impl Solver<'_> {
         let (lower, upper) = (&self.w.lower[..n], &self.w.upper[..n]);
         let mut any = false;
         // The entries of `A + λ I`, read by the kernel where it needs them (no copy).
-        let damped = |i: usize, k: usize| a[i * n + k] + if i == k { lambda } else { 0.0 };
+        let damped = |i: usize, k: usize| {
+            if i == k {
+                a[i * n + i] + lambda
+            } else {
+                a[i * n + k]
+            }
+        };
         for pass in 0..2 {
             h.copy_from_slice(g);
             // The inlined kernel, so that a constant `n` unrolls it; `m` takes the factor.
@@ -422,19 +428,21 @@ impl Solver<'_> {
                 continue;
             };
             let null = with_null && f > NULL_SPACE_MIN_F && self.null_step();
+            // The slices once, so that the loops unroll without bounds checks.
+            let (q, h, trial) = (&self.w.q[..n], &mut self.w.h[..n], &mut self.w.trial[..n]);
             if null {
-                for i in 0..n {
-                    self.w.h[i] += self.w.null[i];
+                for (hi, &ni) in h.iter_mut().zip(&self.w.null[..n]) {
+                    *hi += ni;
                 }
             }
             for i in 0..n {
-                self.w.trial[i] = self.w.q[i] + self.w.h[i];
+                trial[i] = q[i] + h[i];
             }
             let clamped = clamp_into(
-                &mut self.w.trial,
-                &self.w.lower,
-                &self.w.upper,
-                &self.w.turns,
+                trial,
+                &self.w.lower[..n],
+                &self.w.upper[..n],
+                &self.w.turns[..n],
             );
             // The trial's pose, with the joint axes that its Jacobian is made of when the
             // step is taken (rejected and converging trials need none: about a fifth).

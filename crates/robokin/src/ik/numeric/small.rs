@@ -28,7 +28,8 @@ pub(super) fn cholesky_solve_small(
                 d -= a[j * n + k] * a[j * n + k];
             }
         }
-        if !(d > 0.0 && d.is_finite()) {
+        // Positive and finite (NaN fails both tests), as two comparisons.
+        if !(d > 0.0 && d < f64::INFINITY) {
             return false;
         }
         let d = d.sqrt();

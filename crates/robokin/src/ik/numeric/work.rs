@@ -33,6 +33,10 @@ pub(super) struct Work {
     pub(super) held: Vec<bool>,
     /// The null-space step.
     pub(super) null: Vec<f64>,
+    /// The closed form's solutions ([`Solver::with_closed_form`]), made once per thread and
+    /// kept with the vectors: a solver without a closed form neither fills nor moves them
+    /// (`hot_loop ik`: about 300 instructions a solve went to their 1.3 kB).
+    pub(super) solutions: Option<Box<Solutions>>,
 }
 
 thread_local! {
