@@ -286,7 +286,8 @@ impl Solver<'_> {
     /// `self.w.trial`, `L(0) − L(d) = dᵀ g − ½ dᵀ A d` (`d = trial − q`). When `d` is the
     /// damped step `h` itself (`solved`: no clamp, no held joint, no null-space part),
     /// `(A + λ I) h = g` gives `A h = g − λ h` and so `½ (hᵀ g + λ hᵀ h)`: two dot products
-    /// instead of a matrix–vector product (Madsen, Nielsen and Tingleff, eq. 3.14, note).
+    /// instead of a matrix–vector product (the form Madsen, Nielsen and Tingleff give for
+    /// the gain ratio's denominator).
     #[inline(always)]
     fn predicted_decrease(&self, n: usize, lambda: f64, solved: bool) -> f64 {
         let (a, g) = (&self.w.a[..n * n], &self.w.g[..n]);
