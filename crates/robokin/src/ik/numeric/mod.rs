@@ -51,6 +51,7 @@
 //! vectors.
 
 mod search;
+mod small;
 mod work;
 
 use super::analytic::{self, Analytic, Solutions};
@@ -58,8 +59,8 @@ use super::redundant::{FreeSolutions, Redundant};
 use crate::coupled::{Coupled, CoupledWorkspace};
 pub use crate::errors::IkError;
 use crate::errors::InputError;
-use crate::kinematics::{fk, jacobian_into, Frame};
-use crate::linalg::{cholesky_solve, cholesky_solve_lanes};
+use crate::kinematics::{fk, jacobian_columns, jacobian_into, joint_axes_into, Frame};
+use crate::linalg::cholesky_solve;
 use crate::model::{sample_range, Chain, JointKind};
 use crate::rng::SplitMix64;
 use crate::spatial::{rotation_log, Transform, RIGID_TOL};
@@ -227,6 +228,24 @@ impl Kinematics<'_> {
             Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
         }
     }
+
+    /// The tool pose, and in `out` what [`Kinematics::columns`] makes the base-frame
+    /// Jacobian of: a chain's joint axes and origins, a coupled chain's Jacobian itself.
+    #[inline(always)]
+    fn axes(&mut self, q: &[f64], out: &mut [f64]) -> Transform {
+        match self {
+            Kinematics::Chain(c) => joint_axes_into(c, q, out),
+            Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
+        }
+    }
+
+    /// Completes the Jacobian in `out` that [`Kinematics::axes`] began (`tool` its pose).
+    #[inline(always)]
+    fn columns(&self, tool: &Transform, out: &mut [f64]) {
+        if let Kinematics::Chain(c) = self {
+            jacobian_columns(c, tool, Frame::Base, out);
+        }
+    }
 }
 
 /// A numeric IK solver for one chain and mask, with its scratch: make one per thread and
@@ -234,6 +253,13 @@ impl Kinematics<'_> {
 pub struct Solver<'c> {
     kin: Kinematics<'c>,
     weights: [f64; 6],
+    /// Every weight is 1 (the full pose, the default mask): the step and the merit skip
+    /// the products by them.
+    unit_weights: bool,
+    /// The error `[p* − p; log(R* Rᵀ)]` at `self.w.q` as the last attempt left it, and at
+    /// `self.w.best` (`None` when it is not known: the closed form's answer).
+    e: [f64; 6],
+    e_best: Option<[f64; 6]>,
     /// More joints than the task's generic rank: steer the null space towards `pref`.
     redundant: bool,
     /// The vectors (see [`work`]).
@@ -243,7 +269,6 @@ pub struct Solver<'c> {
     y: [f64; 6],
     /// The arm's closed form, used for full-pose targets (see [`Solver::with_closed_form`]).
     closed_form: Option<ClosedForm<'c>>,
-    solutions: Solutions,
     /// The scratch of a free-joint sweep ([`Solver::with_free_joint`] only).
     free_solutions: Option<Box<FreeSolutions>>,
 }
@@ -295,12 +320,14 @@ impl<'c> Solver<'c> {
         Ok(Solver {
             kin,
             weights,
+            unit_weights: weights == [1.0; 6],
+            e: [0.0; 6],
+            e_best: None,
             redundant: n > task_rank,
             w: Work::for_joints(n, &joint),
             jjt: [0.0; 36],
             y: [0.0; 6],
             closed_form: None,
-            solutions: Solutions::default(),
             free_solutions: None,
         })
     }
@@ -315,6 +342,7 @@ impl<'c> Solver<'c> {
         let full_pose = !analytic.family().reduced() && self.weights.iter().all(|&w| w > 0.0);
         if full_pose {
             self.closed_form = Some(ClosedForm::Arm(analytic));
+            self.w.solutions.get_or_insert_with(Box::default);
         }
         self
     }
@@ -350,12 +378,9 @@ impl<'c> Solver<'c> {
         match self.closed_form {
             None => return false,
             Some(ClosedForm::Arm(analytic)) => {
-                analytic.solve(
-                    target,
-                    analytic::Options { limits: true },
-                    &mut self.solutions,
-                );
-                for sol in self.solutions.as_slice().iter().filter(|s| s.exact) {
+                let solutions = self.w.solutions.as_deref_mut().expect("made with the form");
+                analytic.solve(target, analytic::Options { limits: true }, solutions);
+                for sol in solutions.as_slice().iter().filter(|s| s.exact) {
                     near.visit(&sol.q[..self.w.q.len()], &mut best_d);
                 }
             }
@@ -446,6 +471,7 @@ impl<'c> Solver<'c> {
             None => self.w.pref.copy_from_slice(&self.w.middle),
         }
         let closed_form = self.nearest_closed_form(target);
+        self.e_best = None;
         if closed_form {
             let (pe, oe, off_task) = self.finish(target, opts.tol, out);
             if pe <= opts.tol && oe <= opts.tol {
@@ -484,6 +510,7 @@ impl<'c> Solver<'c> {
             if f < best_f || end == End::Converged {
                 best_f = f;
                 self.w.best.copy_from_slice(&self.w.q);
+                self.e_best = Some(self.e);
             }
             match end {
                 End::Converged => {
@@ -502,6 +529,7 @@ impl<'c> Solver<'c> {
             iterations += used;
             if f <= best_f {
                 self.w.best.copy_from_slice(&self.w.q);
+                self.e_best = Some(self.e);
             }
             converged = end == End::Converged;
         }
@@ -525,15 +553,23 @@ impl<'c> Solver<'c> {
     }
 
     /// Writes `self.w.best` into `out`, unlimited revolute joints wrapped into (−π, π], and
-    /// returns its error norms and whether it is off the task by more than `tol`.
+    /// returns its error norms and whether it is off the task by more than `tol`. The error
+    /// is the search's own at `best` (`self.e_best`: the tool pose of the same forward pass)
+    /// unless the wrap moved a joint or it is not known; then a forward kinematics.
     fn finish(&mut self, target: &Transform, tol: f64, out: &mut [f64]) -> (f64, f64, bool) {
+        let mut wrapped = false;
         for (i, x) in self.w.best.iter_mut().enumerate() {
             if self.w.wraps[i] {
-                *x = analytic::wrap(*x);
+                let y = analytic::wrap(*x);
+                wrapped |= y != *x;
+                *x = y;
             }
         }
         out[..self.w.best.len()].copy_from_slice(&self.w.best);
-        let e = pose_error(target, &self.kin.fk(&self.w.best));
+        let e = match self.e_best {
+            Some(e) if !wrapped => e,
+            _ => pose_error(target, &self.kin.fk(&self.w.best)),
+        };
         let (pe, oe) = self.error_norms(&e);
         let (po, oo) = self.off_task_norms(&e);
         (pe, oe, po > tol || oo > tol)
