@@ -77,9 +77,10 @@ def blocks() -> list[list[tuple[str, Callable[[], object], int]]]:
         ],
         [
             ("robot.ik_all(T)", lambda: robot.ik_all(T), few),
-            ("robot._chain.ik_all(T, False, True, False)", lambda: chain.ik_all(T, False, True, False), few),
+            ("robot._chain.ik_all(T)", lambda: chain.ik_all(T), few),
             ("robot.ik_all(T, info=True)", lambda: robot.ik_all(T, info=True), few),
             ("robot.ik(T)", lambda: robot.ik(T), few),
+            ("robot.ik(T, method='numeric')", lambda: robot.ik(T, method="numeric"), few),
             ("EAIK IK(T)", lambda: eaik.IK(te), few),
         ],
         [("lambda: None (the statement's own cost)", lambda: None, many)],

@@ -109,10 +109,10 @@ def ik_groups(s: Subjects, Q: np.ndarray, count: int) -> tuple[list[Group], list
             ),
             Case(
                 "robokin",
-                "robot._chain.ik_all(T, False, True, False)",
-                "ik(t, False, True, False)",
+                "robot._chain.ik_all(T)",
+                "ik(t)",
                 {"ik": robot._chain.ik_all, "t": t},
-                note="the PyO3 method under Robot.ik_all (which keeps free= in Python)",
+                note="the PyO3 method, bound on the robot as robot.ik_all",
             ),
         ],
     )

@@ -95,6 +95,7 @@ _BOUND = (
     "gravity_torque",
     "forward_dynamics",
     "ik",
+    "ik_all",
 )
 
 
@@ -146,6 +147,8 @@ class Robot(IKMethods, DynamicsMethods):
         for name in _BOUND:
             if getattr(type(self), name) is getattr(Robot, name):
                 self.__dict__[name] = getattr(self._chain, name)
+        # ik_all(free=…, arm_angle=…) is answered by robot_ik for this robot (held weakly).
+        self._chain._bind_robot(self)
 
     # ----------------------------------------------------------------------------- building
 

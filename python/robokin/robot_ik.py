@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, ik, ik_arm_angle, ik_free
+from . import ik, ik_arm_angle, ik_free
 from .errors import InputError
 from .ik_analytic import IKBatch, IKSolutions
 from .pose import target_poses
@@ -123,18 +123,9 @@ class IKMethods:
         A :class:`ModelError` on an arm that is not SRS, an :class:`InputError` where ψ is
         undefined at the pose (elbow straight, reference plane degenerate) or with both
         ``free`` and ``arm_angle``."""
-        if free is None and arm_angle is None:  # one call into the extension
-            record = self._chain.ik_all(T, info, limits, orthonormalize)
-            return IKBatch(record) if type(record) is _core.AnalyticBatch else record
-        if arm_angle is None:
-            return ik_free.solve(self, target_poses(T, orthonormalize), free, info, limits)
-        if free is not None:
-            raise InputError(
-                "give either free={joint: value} or arm_angle=psi, not both: each fixes the "
-                "one redundant degree of freedom"
-            )
-        T = target_poses(T, orthonormalize)
-        return ik_arm_angle.solve(self, T, arm_angle, info, limits)
+        # Bound on each robot as its chain's own method (see Robot._bind_single_calls): the
+        # binding takes this signature and hands free= and arm_angle= to _ik_all_redundant.
+        return self._chain.ik_all(T, info, limits, free, orthonormalize, arm_angle)
 
     def ik_self_motion(
         self,
@@ -193,3 +184,35 @@ class IKMethods:
         """The analytic IK family of this arm (see :meth:`ik_all`); :class:`ModelError` if it
         has none."""
         return self._chain.ik_family()
+
+
+def _ik_all_redundant(
+    robot: Any,
+    T: ArrayLike,
+    info: bool,
+    limits: bool,
+    free: Any,
+    orthonormalize: bool,
+    arm_angle: Any,
+) -> np.ndarray | IKSolutions | IKBatch:
+    """:meth:`Robot.ik_all` with ``free`` or ``arm_angle`` given (the binding calls it for the
+    robot bound to the chain): the locked joint's solve (:func:`robokin.ik_free.solve`) or the
+    arm angle's (:func:`robokin.ik_arm_angle.solve`), on ``target_poses(T, orthonormalize)``.
+
+    >>> import robokin as rk
+    >>> panda = rk.models.load("panda")
+    >>> q = [0.1, -0.5, 0.2, -2.0, 0.1, 1.6, 0.4]
+    >>> sols = _ik_all_redundant(panda, panda.fk(q), False, True, {6: 0.4}, False, None)
+    >>> bool((abs(sols - q).max(axis=1) < 1e-9).any())
+    True"""
+    if arm_angle is None:
+        return ik_free.solve(robot, target_poses(T, orthonormalize), free, info, limits)
+    if free is not None:
+        raise InputError(
+            "give either free={joint: value} or arm_angle=psi, not both: each fixes the "
+            "one redundant degree of freedom"
+        )
+    T = target_poses(T, orthonormalize)
+    # As ik_free.solve reads it: a list of poses is an array for the arm angle's solve too.
+    T = np.asarray(T, dtype=float) if not isinstance(T, np.ndarray) else T
+    return ik_arm_angle.solve(robot, T, arm_angle, info, limits)

@@ -2,20 +2,20 @@
 //! solution out, as an array, an [`IkSolutions`] (one pose, `robokin.IKSolutions`) or an
 //! [`AnalyticBatch`] (a batch), which python/robokin/ik_analytic.py shows as `IKBatch`.
 
-use numpy::{PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyString, PyTuple};
 use pyo3::IntoPyObjectExt;
 
 use robokin::ik::analytic::{Analytic, Free, Options, Solutions};
 use robokin::Transform;
 
 use crate::calls::target_poses;
-use crate::singularity::row_names;
+use crate::outputs::new_array;
+use crate::single::one_result;
 use crate::{
-    array_of, as_f64_array, input_error, internal_error, no_panic, one_pose, output, packed, poses,
-    PyChain,
+    array_of, as_f64_array, input_error, internal_error, no_panic, one_pose, packed, poses, PyChain,
 };
 
 /// A free motion of a singular solution as a `robokin.FreeMotion` `(kind, joints)`, kind
@@ -41,6 +41,9 @@ pub(crate) fn free_motions<'a, 'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let free = sols
         .map(|f| {
+            if f.iter().all(Option::is_none) {
+                return Ok(PyTuple::empty(py));
+            }
             let motions = f.iter().flatten().map(|&m| free_motion(py, m));
             PyTuple::new(py, motions.collect::<PyResult<Vec<_>>>()?)
         })
@@ -89,22 +92,29 @@ impl IkSolutions {
         py: Python<'_>,
         s: &Solutions,
         n: usize,
-        family: &'static str,
+        family: Bound<'_, PyString>,
         task: Py<PyTuple>,
     ) -> PyResult<IkSolutions> {
         let sols = s.as_slice();
-        let (q, out) = output(py, &[sols.len()], &[n])?;
-        for (row, sol) in out.chunks_mut(n.max(1)).zip(sols) {
-            row.copy_from_slice(&sol.q[..n]);
+        // A freed earlier result of the shape is reused (single::filled_one); this record
+        // holds a reference, so it is never reused while the record or its `q` lives.
+        let q = one_result(py, &[sols.len(), n], |out| {
+            for (row, sol) in out.chunks_exact_mut(n.max(1)).zip(sols) {
+                row.copy_from_slice(&sol.q[..n]);
+            }
+        })?;
+        let exact = new_array::<bool>(py, &[sols.len()])?;
+        // SAFETY: a new C-contiguous array nothing else refers to, written whole here.
+        let flags = unsafe { exact.as_slice_mut() }.expect("a new array is contiguous");
+        for (flag, sol) in flags.iter_mut().zip(sols) {
+            *flag = sol.exact;
         }
         let free = free_motions(py, sols.iter().map(|s| &s.free))?;
         Ok(IkSolutions {
-            q: q.into_any().unbind(),
-            exact: array_of(py, &[sols.len()], sols.iter().map(|s| s.exact))?
-                .into_any()
-                .unbind(),
+            q: q.unbind(),
+            exact: exact.into_any().unbind(),
             free: free.into_py_any(py)?,
-            family: family.into_py_any(py)?,
+            family: family.into_any().unbind(),
             task: task.into_any(),
             off_task: s.off_task,
         })
@@ -251,7 +261,8 @@ impl AnalyticBatch {
         no_panic(|| solver.solve(&Transform::from_rows(m), opts, &mut sols))
             .map_err(|msg| internal_error(py, msg))?;
         let task = self.task.clone_ref(py);
-        IkSolutions::of(py, &sols, chain.chain.n(), self.family, task)
+        let family = chain.family_name(py, self.family);
+        IkSolutions::of(py, &sols, chain.chain.n(), family, task)
     }
 }
 
@@ -274,49 +285,37 @@ impl PyChain {
     fn ik_family(&self, py: Python<'_>) -> PyResult<&'static str> {
         self.analytic(py).map(|a| a.family().name())
     }
+}
 
-    /// `Robot.ik_all` without `free` (the Python method passes its arguments on): every
-    /// analytic solution of the poses `T` (`orthonormalize` as in `target_poses`). One pose
-    /// (4, 4) gives the exact solutions, shape (k, n), or with `info` an `IKSolutions`; poses
-    /// (..., 4, 4) an `AnalyticBatch` (solved in parallel, the GIL released).
+impl PyChain {
+    /// `Robot.ik_all` without `free` and `arm_angle` on the general path (`ik_call.rs` reads
+    /// a float64 or list pose first): every analytic solution of the poses `T`
+    /// (`orthonormalize` as in `target_poses`). One pose (4, 4) gives the exact solutions,
+    /// shape (k, n), or with `info` an `IKSolutions`; poses (..., 4, 4) an `IKBatch` of an
+    /// `AnalyticBatch` (solved in parallel, the GIL released).
     #[allow(non_snake_case)]
-    fn ik_all<'py>(
+    pub(crate) fn ik_all_of<'py>(
         slf: &Bound<'py, Self>,
         T: &Bound<'py, PyAny>,
-        info: &Bound<'py, PyAny>,
-        limits: &Bound<'py, PyAny>,
-        orthonormalize: &Bound<'py, PyAny>,
+        info: bool,
+        limits: bool,
+        orthonormalize: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
         let this = slf.get();
-        let limits = limits.is_truthy()?;
-        let t = &target_poses(T, orthonormalize.is_truthy()?)?;
+        let t = &target_poses(T, orthonormalize)?;
         let two_d = match t.cast::<PyUntypedArray>() {
             Ok(a) => a.ndim() == 2,
             Err(_) => as_f64_array(t, "T")?.ndim() == 2,
         };
         let solver = this.analytic(py)?;
+        if two_d {
+            return this.ik_all_one(py, &Transform::from_rows(&one_pose(t)?), info, limits);
+        }
         let (n, k) = (this.chain.n(), solver.max_solutions());
         let (family, opts) = (solver.family().name(), Options { limits });
-        if two_d {
-            let m = one_pose(t)?;
-            let mut sols = Solutions::default();
-            no_panic(|| solver.solve(&Transform::from_rows(&m), opts, &mut sols))
-                .map_err(|msg| internal_error(py, msg))?;
-            if info.is_truthy()? {
-                let task = row_names(py, &this.task().rows)?.unbind();
-                let one = IkSolutions::of(py, &sols, n, family, task)?;
-                return Bound::new(py, one).map(Bound::into_any);
-            }
-            let exact = || sols.as_slice().iter().filter(|s| s.exact);
-            let (arr, out) = output(py, &[exact().count()], &[n])?;
-            for (row, s) in out.chunks_mut(n.max(1)).zip(exact()) {
-                row.copy_from_slice(&s.q[..n]);
-            }
-            return Ok(arr.into_any());
-        }
         let c = poses(t)?;
-        let task = row_names(py, &this.task().rows)?.unbind();
+        let task = this.task_names(py)?.unbind();
         // Per pose: count, off_task, then K slots of q (n values) and exact.
         let stride = 2 + k * (n + 1);
         let buf = packed(py, &c, stride, Solutions::default, |sols, i, data, o| {
@@ -363,6 +362,8 @@ impl PyChain {
             poses: c.data.to_vec(),
             limits,
         };
-        Bound::new(py, batch).map(Bound::into_any)
+        static IK_BATCH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+        let wrap = IK_BATCH.import(py, "robokin.ik_analytic", "IKBatch")?;
+        wrap.call1((Bound::new(py, batch)?,))
     }
 }

@@ -15,10 +15,11 @@ use robokin::Transform;
 use pyo3::types::PyTuple;
 
 use crate::calls::{target_poses, Given};
-use crate::single::one_config;
+use crate::ik_call::{cached_str, one_target, METHOD_NAMES, STATUS_NAMES};
+use crate::single::{one_config, one_result};
 use crate::{
     array_of, as_f64_array, configs, core_error, count, input_error, internal_error, no_panic,
-    number, one_pose, output, packed, poses, shape_str, short_repr, Configs, PyChain,
+    number, one_pose, packed, poses, shape_str, short_repr, Configs, PyChain,
 };
 
 /// Values per pose in the solver's buffer: the configuration, then the status code,
@@ -196,16 +197,24 @@ const METHOD_WIDTH: usize = 8;
 impl IkResult {
     /// The record of one pose from the solver's buffer `o` (`n + INFO` values).
     fn one(py: Python<'_>, n: usize, o: &[f64]) -> PyResult<IkResult> {
-        let status = Status::ALL[o[n] as usize];
-        let (q, out) = output(py, &[], &[n])?;
-        out.copy_from_slice(&o[..n]);
+        let code = o[n] as usize;
+        let status = Status::ALL[code];
+        // A freed earlier result of shape (n,) is reused (single::filled_one): the record
+        // holds a reference, so it is never reused while the record or its `q` lives.
+        let q = one_result(py, &[n], |out| out.copy_from_slice(&o[..n]))?;
+        let closed_form = o[n + 2] != 0.0;
+        let method = &METHOD_NAMES[usize::from(closed_form)];
         Ok(IkResult {
-            q: q.into_any().unbind(),
+            q: q.unbind(),
             success: (status == Status::Converged).into_py_any(py)?,
-            status: status.name().into_py_any(py)?,
+            status: cached_str(py, &STATUS_NAMES[code], status.name())
+                .into_any()
+                .unbind(),
             iterations: (o[n + 1] as usize).into_py_any(py)?,
             error: (o[n + 3], o[n + 4]).into_py_any(py)?,
-            method: method_name(o[n + 2] != 0.0).into_py_any(py)?,
+            method: cached_str(py, method, method_name(closed_form))
+                .into_any()
+                .unbind(),
             off_task: (o[n + 5] != 0.0).into_py_any(py)?,
         })
     }
@@ -358,7 +367,12 @@ impl PyChain {
             }
         };
         let orthonormalize = orthonormalize.or(false, |o| o.is_truthy())?;
-        let t = &target_poses(T, orthonormalize)?;
+        // One float64 or list pose read in place (ik_call.rs); anything else as before.
+        let fast = if orthonormalize { None } else { one_target(T) };
+        let t = &match fast {
+            Some(_) => T.clone(),
+            None => target_poses(T, orthonormalize)?,
+        };
         check_joints(&self.chain).map_err(|e| core_error(py, &e))?;
         let weights = mask.unwrap_or_else(|| weights_of_rows(&self.task().rows));
         check_weights(&weights).map_err(|e| core_error(py, &e))?;
@@ -369,8 +383,7 @@ impl PyChain {
             seed,
         };
         opts.check().map_err(|e| core_error(py, &e))?;
-        let rows: Vec<usize> = (0..6).filter(|&r| weights[r] > 0.0).collect();
-        let rank = self.generic_rank(&rows);
+        let rank = self.weighted_rank(&weights);
         // No analytic family: the search alone (the family's absence is no error here).
         let analytic = if closed_form {
             self.analytic(py).ok()
@@ -401,19 +414,17 @@ impl PyChain {
         };
         let q0 = q0.filter(|q| !q.is_none());
         // One pose (and at most one start): read in place, solved without the batch driver.
-        let one = t.cast::<PyUntypedArray>().is_ok_and(|a| a.ndim() == 2);
+        let one = fast.is_some() || t.cast::<PyUntypedArray>().is_ok_and(|a| a.ndim() == 2);
         let start = q0.map(|q| one_config(q, n));
         if one && start.is_none_or(|s| s.is_some()) {
-            let m = one_pose(t)?;
+            let target = match fast {
+                Some(target) => target,
+                None => Transform::from_rows(&one_pose(t)?),
+            };
             let mut o = vec![0.0; n + INFO];
             no_panic(|| {
                 let r = new_solver()
-                    .solve(
-                        &Transform::from_rows(&m),
-                        start.flatten(),
-                        &opts,
-                        &mut o[..n],
-                    )
+                    .solve(&target, start.flatten(), &opts, &mut o[..n])
                     .expect("target and options checked above");
                 write_outcome(&r, &mut o);
             })

@@ -19,6 +19,7 @@ mod dynamics;
 mod errors;
 mod ik_analytic;
 mod ik_arm_angle;
+mod ik_call;
 mod ik_free;
 mod ik_numeric;
 mod kinematics;

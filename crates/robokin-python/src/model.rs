@@ -137,6 +137,8 @@ pub(crate) struct PyChain {
     pub(crate) sweep_joint: OnceLock<Option<usize>>,
     /// The arm-angle solver of an SRS arm (ik_arm_angle.rs), built at first use.
     pub(crate) arm_angle: OnceLock<Result<robokin::ik::redundant::ArmAngle, (PyClass, String)>>,
+    /// What the single IK calls reuse (ik_call.rs): the bound robot, the task's names, ranks.
+    pub(crate) calls: crate::ik_call::CallCache,
 }
 
 impl PyChain {
@@ -155,6 +157,7 @@ impl PyChain {
             free_ik,
             sweep_joint: OnceLock::new(),
             arm_angle: OnceLock::new(),
+            calls: Default::default(),
         })
     }
 

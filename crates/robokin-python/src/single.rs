@@ -61,6 +61,34 @@ unsafe fn float64_fields<'a>(
     (fields.descr as usize == np.float64).then_some(fields)
 }
 
+/// The values of an array with `fields` when it is C-ordered and aligned, of shape `dims`.
+///
+/// # Safety
+/// Attached; `fields` are those of a live float64 array, and the slice is not kept past the
+/// caller's use of that array.
+unsafe fn c_values<'a>(
+    f: &npyffi::objects::PyArrayObject_fields,
+    dims: &[usize],
+) -> Option<&'a [f64]> {
+    const CARRAY_RO: i32 = npyffi::NPY_ARRAY_C_CONTIGUOUS | npyffi::NPY_ARRAY_ALIGNED;
+    if f.nd as usize != dims.len() || f.flags & CARRAY_RO != CARRAY_RO {
+        return None;
+    }
+    let shape = unsafe { std::slice::from_raw_parts(f.dimensions, dims.len()) };
+    if shape
+        .iter()
+        .zip(dims)
+        .any(|(&have, &d)| have != d as npy_intp)
+    {
+        return None;
+    }
+    let len: usize = dims.iter().product();
+    if len == 0 {
+        return Some(&[]);
+    }
+    Some(unsafe { std::slice::from_raw_parts(f.data.cast::<f64>().cast_const(), len) })
+}
+
 /// The `n` values of `obj` when it is a C-ordered, aligned float64 array of shape `(n,)`, all
 /// finite, read in place.
 #[inline]
@@ -72,16 +100,7 @@ pub(crate) fn one_config<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a 
     // them: one is reused only when nothing but the pool refers to it ([`RESULTS`]), and
     // `obj` (or the array it views) is referred to by the caller.
     let values = match unsafe { float64_fields(np, obj.as_ptr()) } {
-        Some(f) => unsafe {
-            const CARRAY_RO: i32 = npyffi::NPY_ARRAY_C_CONTIGUOUS | npyffi::NPY_ARRAY_ALIGNED;
-            if f.nd != 1 || *f.dimensions != n as npy_intp || f.flags & CARRAY_RO != CARRAY_RO {
-                return None;
-            }
-            if n == 0 {
-                return Some(&[]);
-            }
-            std::slice::from_raw_parts(f.data.cast::<f64>().cast_const(), n)
-        },
+        Some(f) => unsafe { c_values(f, &[n])? },
         // A float64 array with a descriptor of its own (equivalent to numpy's): rust-numpy's
         // check.
         None => {
@@ -94,6 +113,38 @@ pub(crate) fn one_config<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a 
         }
     };
     values.iter().all(|x| x.is_finite()).then_some(values)
+}
+
+/// The 16 values (row-major) of one pose given as exactly a C-ordered, aligned numpy array of
+/// shape `(4, 4)` with numpy's float64 descriptor, or a list or tuple of four lists or tuples
+/// of four Python floats and ints (as [`one_values`] reads them; their finiteness is the
+/// caller's check, `pose_from_rows`'s); `None` for anything else, which the general path (`one_pose`, `target_poses`) reads or names. A
+/// float32 array is never read here: its pose is checked at float32's precision there.
+pub(crate) fn pose_rows(obj: &Bound<'_, PyAny>) -> Option<[f64; 16]> {
+    let np = numpy_ptrs(obj.py());
+    let mut m = [0.0_f64; 16];
+    // SAFETY: attached; the values are copied out at once, no Python code runs meanwhile.
+    if let Some(f) = unsafe { float64_fields(np, obj.as_ptr()) } {
+        m.copy_from_slice(unsafe { c_values(f, &[4, 4])? });
+    } else {
+        let rows: Vec<Bound<'_, PyAny>> = if let Ok(t) = obj.cast_exact::<PyTuple>() {
+            (t.len() == 4).then(|| t.iter().collect())?
+        } else if let Ok(l) = obj.cast_exact::<PyList>() {
+            (l.len() == 4).then(|| l.iter().collect())?
+        } else {
+            return None;
+        };
+        for (row, out) in rows.iter().zip(m.chunks_exact_mut(4)) {
+            if let Ok(t) = row.cast_exact::<PyTuple>() {
+                read_numbers(t.len() == 4, t.iter(), out)?;
+            } else if let Ok(l) = row.cast_exact::<PyList>() {
+                read_numbers(l.len() == 4, l.iter(), out)?;
+            } else {
+                return None;
+            }
+        }
+    }
+    Some(m)
 }
 
 /// The most values a list or tuple is copied into on the fast path.
