@@ -421,15 +421,22 @@ impl PyChain {
                 Some(target) => target,
                 None => Transform::from_rows(&one_pose(t)?),
             };
-            let mut o = vec![0.0; n + INFO];
+            // The answer's buffer on the stack for arms of up to 26 coordinates.
+            let (mut inline, mut heap) = ([0.0; 32], Vec::new());
+            let o: &mut [f64] = if n + INFO <= inline.len() {
+                &mut inline[..n + INFO]
+            } else {
+                heap.resize(n + INFO, 0.0);
+                &mut heap
+            };
             no_panic(|| {
                 let r = new_solver()
                     .solve(&target, start.flatten(), &opts, &mut o[..n])
                     .expect("target and options checked above");
-                write_outcome(&r, &mut o);
+                write_outcome(&r, o);
             })
             .map_err(|msg| internal_error(py, msg))?;
-            return IkResult::one(py, n, &o);
+            return IkResult::one(py, n, o);
         }
         let (c, q0) = match q0 {
             Some(q) => {
