@@ -198,46 +198,84 @@ pub fn cholesky_solve(a: &mut [f64], n: usize, b: &mut [f64], min_pivot: f64) ->
 /// positive definite, their `b` unspecified; the others are solved as alone.
 #[inline(always)]
 pub fn cholesky_solve_lanes<R: Real>(a: &mut [R], n: usize, b: &mut [R], min_pivot: R) -> u32 {
+    // Each entry is read just before the factor's entry takes its place. The arms' usual
+    // sizes get a constant `n`, so that the loops unroll (callgrind, `hot_loop aba-lanes`
+    // on the UR5: 2,142 instructions a configuration, against 2,664 for a variable `n` and
+    // 2,357 with triangular loops).
+    let in_place = |l: &[R], i: usize, k: usize| l[i * n + k];
+    match n {
+        6 => cholesky_solve_entries(in_place, a, 6, b, min_pivot),
+        7 => cholesky_solve_entries(in_place, a, 7, b, min_pivot),
+        _ => cholesky_solve_entries(in_place, a, n, b, min_pivot),
+    }
+}
+
+/// [`cholesky_solve_lanes`] with `A`'s entry `(i, k)`, `k ≤ i`, given by `entry(l, i, k)`
+/// (`l` the factor so far, for a source that is the factor's own array), read once each as
+/// the factorisation reaches it, so that a damped `A + λ I` needs no copy; the factor `L` is
+/// written into the lower triangle of `l` (row-major). Every loop runs over the full range
+/// `0..n` with the triangle chosen by a test: for a constant `n` (an inlined caller's, such
+/// as the numeric search's) the compiler unrolls them completely, where triangular loops
+/// (`0..j`) stay loops.
+#[inline(always)]
+pub fn cholesky_solve_entries<R: Real>(
+    entry: impl Fn(&[R], usize, usize) -> R,
+    l: &mut [R],
+    n: usize,
+    b: &mut [R],
+    min_pivot: R,
+) -> u32 {
+    let (l, b) = (&mut l[..n * n], &mut b[..n]);
     let all = (1u32 << R::LANES) - 1;
     let mut failed = 0;
     for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
+        let mut d = entry(l, j, j);
+        for k in 0..n {
+            if k < j {
+                d -= l[j * n + k] * l[j * n + k];
+            }
         }
-        for l in 0..R::LANES {
-            let (dl, min) = (d.lane(l), min_pivot.lane(l));
+        for lane in 0..R::LANES {
+            let (dl, min) = (d.lane(lane), min_pivot.lane(lane));
             if !(dl > min && dl.is_finite()) {
-                failed |= 1 << l;
+                failed |= 1 << lane;
             }
         }
         if failed == all {
             return failed;
         }
         let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
+        l[j * n + j] = d;
+        for i in 0..n {
+            if i > j {
+                let mut s = entry(l, i, j);
+                for k in 0..n {
+                    if k < j {
+                        s -= l[i * n + k] * l[j * n + k];
+                    }
+                }
+                l[i * n + j] = s / d;
             }
-            a[i * n + j] = s / d;
         }
     }
     // L y = b, then Lᵀ x = y.
     for i in 0..n {
         let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
+        for k in 0..n {
+            if k < i {
+                s -= l[i * n + k] * b[k];
+            }
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s / l[i * n + i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * b[k];
+        for k in 0..n {
+            if k > i {
+                s -= l[k * n + i] * b[k];
+            }
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s / l[i * n + i];
     }
     failed
 }

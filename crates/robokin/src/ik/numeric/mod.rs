@@ -51,7 +51,6 @@
 //! vectors.
 
 mod search;
-mod small;
 mod work;
 
 use super::analytic::{self, Analytic, Solutions};
@@ -60,7 +59,7 @@ use crate::coupled::{Coupled, CoupledWorkspace};
 pub use crate::errors::IkError;
 use crate::errors::InputError;
 use crate::kinematics::{fk, jacobian_columns, jacobian_into, joint_axes_into, Frame};
-use crate::linalg::cholesky_solve;
+use crate::linalg::{cholesky_solve, cholesky_solve_entries};
 use crate::model::{sample_range, Chain, JointKind};
 use crate::rng::SplitMix64;
 use crate::spatial::{rotation_log, Transform, RIGID_TOL};

@@ -1,7 +1,6 @@
 //! One attempt of the search: damped Gauss–Newton steps with Nielsen's damping rule, the
 //! box of the joint limits, the null-space pull of a redundant arm.
 
-use super::small::cholesky_solve_small;
 use super::*;
 
 /// The initial damping relative to the largest diagonal entry of `Jᵀ W J` at the start of an
@@ -254,7 +253,7 @@ impl Solver<'_> {
             h.copy_from_slice(g);
             // The inlined kernel, so that a constant `n` unrolls it; `m` takes the factor.
             let solved = if pass == 0 {
-                cholesky_solve_small(damped, m, n, h)
+                cholesky_solve_entries(|_, i, k| damped(i, k), m, n, h, 0.0) == 0
             } else {
                 // The held joints' rows and columns those of the identity, their steps 0.
                 for i in (0..n).filter(|&i| held[i]) {
@@ -264,7 +263,7 @@ impl Solver<'_> {
                     (false, _) => damped(i, k),
                     (true, diagonal) => f64::from(u8::from(diagonal)),
                 };
-                cholesky_solve_small(entry, m, n, h)
+                cholesky_solve_entries(|_, i, k| entry(i, k), m, n, h, 0.0) == 0
             };
             if !solved {
                 return None;
