@@ -22,6 +22,7 @@ impl Analytic {
             normal: [[0.0; 3]; MAX_JOINTS],
             limits: [None; MAX_JOINTS],
             bounds: [(f64::NEG_INFINITY, f64::INFINITY); MAX_JOINTS],
+            turn_inside: false,
             duplicate_tol: [DUPLICATE_TOL; MAX_JOINTS],
             m: Transform::IDENTITY,
             m_inv: Transform::IDENTITY,
@@ -33,7 +34,8 @@ impl Analytic {
             basis: [[0.0; 3]; 3],
             length: 0.0,
             sp4_q5: Sp4::default(),
-            sp3_q3: Sp3::default(),
+            elbow_q3: Elbow::default(),
+            parallel: ParallelAxes::default(),
             general: None,
         };
         s.read_geometry()?;
@@ -88,9 +90,14 @@ impl Analytic {
                 self.duplicate_tol[i] = DUPLICATE_TOL * self.length;
             }
         }
+        self.turn_inside = (0..n).all(|i| {
+            let (lo, hi) = self.bounds[i];
+            self.revolute[i] && lo <= -PI && hi >= PI
+        });
         (self.c, self.o12, self.rev, self.nrev) = ([0.0; 3], [0.0; 3], [0; 3], 0);
         (self.prismatic, self.basis, self.general) = (None, [[0.0; 3]; 3], None);
-        (self.sp4_q5, self.sp3_q3) = (Sp4::default(), Sp3::default());
+        (self.sp4_q5, self.elbow_q3) = (Sp4::default(), Elbow::default());
+        self.parallel = ParallelAxes::default();
         self.family = match self.classify() {
             Ok(family) => family,
             Err(why) => match self.classify_reversed() {
@@ -107,10 +114,13 @@ impl Analytic {
         if let Family::ThreeParallel(..) = self.family {
             let (h, p) = (self.h, self.p);
             self.sp4_q5 = Sp4::new(h[1], h[4], h[5]);
-            self.sp3_q3 = self.elbow(1, 2, p[3]);
+            self.elbow_q3 = self.elbow(1, 2, p[3]);
         }
         if let Family::Waist { .. } = self.family {
-            self.sp3_q3 = self.elbow(1, 2, self.p[3]);
+            self.elbow_q3 = self.elbow(1, 2, self.p[3]);
+        }
+        if let Family::ThreeParallel(..) | Family::Waist { .. } = self.family {
+            self.parallel = ParallelAxes::new(self);
         }
         Ok(())
     }

@@ -106,12 +106,21 @@ pub(super) fn rotation_vector(e: &Mat3) -> Vec3 {
 
 /// The sine and cosine of the angle `j` that [`Analytic::pick`] took from `a`: the subproblem's
 /// `sc`, or that of the representative `q` of a free angle.
+#[inline]
 pub(super) fn sin_cos_of(a: &Angles, sc: &[(f64, f64); 2], j: usize, q: f64) -> (f64, f64) {
     if a.free {
-        sin_cos(q)
+        free_sin_cos(q)
     } else {
         sc[j]
     }
+}
+
+/// `sin_cos` of a free angle's representative, out of line: inlined, the optimiser computes
+/// it (and the library's `sincos`, its fallback) on every call, free or not.
+#[cold]
+#[inline(never)]
+fn free_sin_cos(q: f64) -> (f64, f64) {
+    sin_cos(q)
 }
 
 #[cfg(test)]

@@ -63,8 +63,9 @@ mod waist;
 
 use super::general6r::General6R;
 use super::subproblems::{
-    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, rotate_sin_cos, sp1,
-    sp1_sin_cos, sp2, sp3, sp4, sp4_toward, sp5, sp6, Angle, Angles, Mat3, Sp3, Sp4,
+    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rot_sin_cos, rotate,
+    rotate_sin_cos, sp1, sp1_sin_cos, sp2, sp3, sp4, sp4_toward, sp5, sp6, Angle, Angles, Mat3,
+    Sp3, Sp4, Turned,
 };
 use crate::errors::{ClosedFormError, ModelError};
 use crate::kinematics::{fk, jacobian_into, Frame};
@@ -73,8 +74,10 @@ use crate::model::{Chain, JointKind};
 use crate::spatial::{add, cross, dot, norm, scale, sin_cos, sub, Transform, Vec3};
 pub(crate) use geometry::wrap;
 use geometry::*;
+use planar::Elbow;
 pub use positioning::Positioner;
 use std::f64::consts::{PI, TAU};
+use three_parallel::ParallelAxes;
 
 /// The most joints an analytic family has.
 pub const MAX_JOINTS: usize = 6;
@@ -307,6 +310,9 @@ pub struct Analytic {
     /// The limits widened by a rounding slack (a value at a limit is not a violation);
     /// infinite without limits.
     bounds: [(f64, f64); MAX_JOINTS],
+    /// Every joint revolute with its `bounds` holding [−π, π]: an angle wrapped to (−π, π] is
+    /// within them (no limit shift or test in [`Acc::keep`]).
+    turn_inside: bool,
     /// [`DUPLICATE_TOL`], times the length scale for prismatic joints.
     duplicate_tol: [f64; MAX_JOINTS],
     m: Transform,
@@ -323,10 +329,12 @@ pub struct Analytic {
     /// Cartesian: an orthonormal basis of the joint directions.
     basis: [Vec3; 3],
     length: f64,
-    /// Three parallel axes: the SP4 of q5 and the SP3 of q3, whose vectors are the arm's
+    /// Three parallel axes: the SP4 of q5 and the elbow (SP3) of q3, whose vectors are the arm's
     /// constants (set up once, solved per pose).
     sp4_q5: Sp4,
-    sp3_q3: Sp3,
+    elbow_q3: Elbow,
+    /// Three parallel axes and the waist arms: the arm's other constants.
+    parallel: ParallelAxes,
     /// The general 6R solver ([`Family::General6R`] only).
     general: Option<Box<General6R>>,
 }
@@ -584,19 +592,10 @@ impl Acc<'_, '_> {
         }
     }
 
-    fn keep(&mut self, mut part: Partial) {
+    /// Wraps the revolute angles of `q` to (−π, π] and, with `opts.limits`, shifts them by a
+    /// turn into the limits where that helps: whether every joint is then within them.
+    fn within_limits(&self, q: &mut [f64; MAX_JOINTS]) -> bool {
         let s = self.s;
-        if s.reversed() {
-            part = part.reversed();
-        }
-        if s.family.reduced() {
-            let (task, off) = s.residual(self.target, &part.q[..s.n]);
-            part.exact = task <= RESIDUAL_TOL;
-            self.best_off = self.best_off.min(off);
-        } else if !part.conditioned {
-            part.exact = s.refine(self.target, &mut part.q);
-        }
-        let mut q = part.q;
         let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
         for ((qi, &revolute), &(lo, hi)) in joints {
             if revolute {
@@ -610,8 +609,32 @@ impl Acc<'_, '_> {
                 }
             }
             if self.opts.limits && (*qi < lo || *qi > hi) {
-                return;
+                return false;
             }
+        }
+        true
+    }
+
+    fn keep(&mut self, mut part: Partial) {
+        let s = self.s;
+        if s.reversed() {
+            part = part.reversed();
+        }
+        if s.family.reduced() {
+            let (task, off) = s.residual(self.target, &part.q[..s.n]);
+            part.exact = task <= RESIDUAL_TOL;
+            self.best_off = self.best_off.min(off);
+        } else if !part.conditioned {
+            part.exact = s.refine(self.target, &mut part.q);
+        }
+        let mut q = part.q;
+        if s.turn_inside {
+            // Every wrapped angle is within the limits: no shift, no test.
+            for qi in &mut q[..s.n] {
+                *qi = wrap(*qi);
+            }
+        } else if !self.within_limits(&mut q) {
+            return;
         }
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {

@@ -1,5 +1,13 @@
 use super::*;
 
+/// The elbow of [`Analytic::two_parallel`]: its SP3, and the point it places turned about
+/// its axis (constants of the arm where that point is fixed).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Elbow {
+    sp3: Sp3,
+    arm: Turned,
+}
+
 impl Analytic {
     pub(super) fn cartesian(&self, t: &Transform, acc: &mut Acc<'_, '_>) {
         let n = self.n;
@@ -26,10 +34,13 @@ impl Analytic {
     }
 
     /// The SP3 of [`Analytic::two_parallel`] for `(a, b, x)`: `‖R(h_b, q_b)(x − p_b) − (p_a −
-    /// p_b)‖` is the distance from axis `a` to be closed.
-    pub(super) fn elbow(&self, a: usize, b: usize, x: Vec3) -> Sp3 {
-        let (pa, pb) = (self.p[a], self.p[b]);
-        Sp3::new(self.h[b], sub(x, pb), sub(pa, pb))
+    /// p_b)‖` is the distance from axis `a` to be closed; and `x − p_b` turned about axis `b`.
+    pub(super) fn elbow(&self, a: usize, b: usize, x: Vec3) -> Elbow {
+        let (pa, pb, hb) = (self.p[a], self.p[b], self.h[b]);
+        Elbow {
+            sp3: Sp3::new(hb, sub(x, pb), sub(pa, pb)),
+            arm: Turned::new(hb, sub(x, pb)),
+        }
     }
 
     /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b` (`elbow`, set up by
@@ -37,22 +48,18 @@ impl Analytic {
     pub(super) fn two_parallel(
         &self,
         (a, b): (usize, usize),
-        x: Vec3,
         z: Vec3,
-        elbow: &Sp3,
+        elbow: &Elbow,
         opts: Options,
         part: Partial,
     ) -> ([Partial; 2], usize) {
         let mut out = [part; 2];
-        let (pa, pb, ha, hb) = (self.p[a], self.p[b], self.h[a], self.h[b]);
-        let (sb, sc) = elbow.solve_sin_cos(norm(sub(z, pa)));
+        let (pa, pb, ha) = (self.p[a], self.p[b], self.h[a]);
+        let (sb, sc) = elbow.sp3.solve_sin_cos(norm(sub(z, pa)));
         for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
-            let w = add(
-                rotate_sin_cos(hb, sin_cos_of(&sb, &sc, j, qb), sub(x, pb)),
-                pb,
-            );
+            let w = add(elbow.arm.at(sin_cos_of(&sb, &sc, j, qb)), pb);
             let sa = sp1(ha, sub(w, pa), sub(z, pa));
             let one = Angles {
                 theta: [sa.theta; 2],
@@ -93,7 +100,7 @@ impl Analytic {
         };
         z = sub(z, scale(h, dot(h, sub(z, x))));
         let elbow = self.elbow(r0, r1, x);
-        let (mut two, k) = self.two_parallel((r0, r1), x, z, &elbow, opts, part);
+        let (mut two, k) = self.two_parallel((r0, r1), z, &elbow, opts, part);
         for s in two.iter_mut().take(k) {
             if self.nrev == 3 {
                 let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];

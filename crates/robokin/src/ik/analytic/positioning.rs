@@ -240,7 +240,7 @@ impl Analytic {
         };
         let mut part = Partial::new();
         part.q[m] = q;
-        let (two, k) = self.two_parallel((a, b), x, z, &self.elbow(a, b, x), opts, part);
+        let (two, k) = self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part);
         out[..k].copy_from_slice(&two[..k]);
         k
     }

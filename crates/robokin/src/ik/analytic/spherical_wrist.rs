@@ -180,7 +180,7 @@ impl Analytic {
             let qj = self.pick(angles, j, joint, opts, &mut part);
             part.q[joint] = qj;
             let (x, z) = place(qj);
-            let (two, k) = self.two_parallel((a, b), x, z, &self.elbow(a, b, x), opts, part);
+            let (two, k) = self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part);
             for s in &two[..k] {
                 out[count] = *s;
                 count += 1;

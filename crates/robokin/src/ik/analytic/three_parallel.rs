@@ -5,16 +5,49 @@ use super::*;
 /// is only good to about the square root of the rounding).
 pub(super) const COUPLED_SNAP: f64 = 1e-7;
 
+/// The constants of the arm in a three-parallel (or waist) solve, set up with the geometry
+/// ([`ParallelAxes::new`]) instead of per pose.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct ParallelAxes {
+    /// `R(h1, q1) h2`; its parts dotted with `y − p1` are the terms of q1's SP4.
+    r1_h2: Turned,
+    /// The right-hand side of q1's SP4, `h2 · (c − p1)`.
+    d1: f64,
+    /// `h2` and the normal `v` of `h2` turned about axis 5 (by `−q5`: `R5ᵀ h2`, `R5ᵀ v`).
+    r5_h2: Turned,
+    r5_v: Turned,
+}
+
+impl ParallelAxes {
+    /// The constants of the arm `s` (its axes, points and `c` read, its family found).
+    pub(super) fn new(s: &Analytic) -> ParallelAxes {
+        let (h, p) = (s.h, s.p);
+        ParallelAxes {
+            r1_h2: Turned::new(h[0], h[1]),
+            d1: dot(h[1], sub(s.c, p[0])),
+            r5_h2: Turned::new(h[4], h[1]),
+            r5_v: Turned::new(h[4], s.normal[1]),
+        }
+    }
+}
+
 impl Analytic {
+    /// q1 of a three-parallel or waist arm from the point `y = G c`, with the sine and cosine
+    /// of its roots: `h2 · (e1⁻¹ y) = h2 · c` (the rotations about axes parallel to h2 keep
+    /// that component), SP4 `(y − p1)ᵀ R(h1, q1) h2 = h2 · (c − p1)`.
+    pub(super) fn q1_sp4(&self, y: Vec3) -> (Angles, [(f64, f64); 2]) {
+        let k = &self.parallel;
+        let y1 = sub(y, self.p[0]);
+        Sp4::from_terms(k.r1_h2.terms(y1), norm(y1)).solve_sin_cos(k.d1)
+    }
+
     pub(super) fn three_parallel(&self, g: &Transform, tail: Tail, acc: &mut Acc<'_, '_>) {
         let opts = acc.opts;
         let (h, p, c) = (self.h, self.p, self.c);
         let y = apply(g, c);
         match tail {
             Tail::Intersecting56 => {
-                // h2 · (e1⁻¹ y) = h2 · c: the rotations about axes parallel to h2 keep that
-                // component.
-                let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
+                let (s1, sc1) = self.q1_sp4(y);
                 for j in 0..s1.count {
                     if acc.done() {
                         return;
@@ -27,18 +60,20 @@ impl Analytic {
                     };
                     let q1 = self.pick(&s1, j, 0, opts, &mut part);
                     part.q[0] = q1;
-                    let shoulder = self.shoulder(g, y, q1);
+                    let shoulder = self.shoulder(g, y, sin_cos_of(&s1, &sc1, j, q1));
                     // h2ᵀ R1ᵀ R_G h6 = h2ᵀ R5 h6: SP4 for q5.
                     let r1g6 = mat_vec(&shoulder.r1g, h[5]);
-                    let s5 = self.sp4_q5.solve_toward(h[1], h[4], h[5], r1g6);
+                    let (s5, sc5) = self.sp4_q5.solve_toward_sin_cos(h[1], h[4], h[5], r1g6);
                     for j5 in 0..s5.count {
                         if acc.done() {
                             return;
                         }
                         let mut s = part;
-                        s.q[4] = self.pick(&s5, j5, 4, opts, &mut s);
+                        let q5 = self.pick(&s5, j5, 4, opts, &mut s);
+                        s.q[4] = q5;
                         // c is on axis 5: e5 keeps it.
-                        self.three_parallel_rest(&shoulder, c, s, acc);
+                        let sc = sin_cos_of(&s5, &sc5, j5, q5);
+                        self.three_parallel_rest(&shoulder, c, sc, s, acc);
                     }
                 }
             }
@@ -76,33 +111,35 @@ impl Analytic {
                     } else {
                         q5
                     };
-                    let q5 = s.q[4];
-                    let x5 = add(rotate(h[4], q5, sub(c, p[4])), p[4]);
-                    self.three_parallel_rest(&self.shoulder(g, y, q1), x5, s, acc);
+                    let sc5 = sin_cos(s.q[4]);
+                    let x5 = add(rotate_sin_cos(h[4], sc5, sub(c, p[4])), p[4]);
+                    let shoulder = self.shoulder(g, y, sin_cos(q1));
+                    self.three_parallel_rest(&shoulder, x5, sc5, s, acc);
                 }
             }
         }
     }
 
-    /// What the rest of a three-parallel solve needs of q1 (once per root of q1): `R1ᵀ R_G`,
-    /// `z1 = e1⁻¹ y` and `R_Gᵀ R1 h2`.
-    pub(super) fn shoulder(&self, g: &Transform, y: Vec3, q1: f64) -> Shoulder {
+    /// What the rest of a three-parallel solve needs of q1 (once per root of q1, of sine and
+    /// cosine `sc1`): `R1ᵀ R_G`, `z1 = e1⁻¹ y` and `R_Gᵀ R1 h2`.
+    pub(super) fn shoulder(&self, g: &Transform, y: Vec3, sc1: (f64, f64)) -> Shoulder {
         let (h, p) = (self.h, self.p);
-        let r1 = rot(h[0], q1);
+        let r1 = rot_sin_cos(h[0], sc1);
         Shoulder {
             r1g: mat_t_mul(&r1, &g.r),
             z1: add(mat_t_vec(&r1, sub(y, p[0])), p[0]),
-            r1h2_g: mat_t_vec(&g.r, mat_vec(&r1, h[1])),
+            r1h2_g: mat_t_vec(&g.r, self.parallel.r1_h2.at(sc1)),
         }
     }
 
-    /// Three parallel axes, q1 and q5 in `s`: `x5 = e5 c` is where joints 2, 3, 4 must put
-    /// the point `c` of axis 6 (`y = G c`). q6 from SP1, the summed angle of the parallel axes
-    /// from SP1, q2, q3 from SP3, SP1.
+    /// Three parallel axes, q1 and q5 (of sine and cosine `(sin5, cos5)`) in `s`: `x5 = e5 c`
+    /// is where joints 2, 3, 4 must put the point `c` of axis 6 (`y = G c`). q6 from SP1, the
+    /// summed angle of the parallel axes from SP1, q2, q3 from SP3, SP1.
     pub(super) fn three_parallel_rest(
         &self,
         shoulder: &Shoulder,
         x5: Vec3,
+        (sin5, cos5): (f64, f64),
         mut s: Partial,
         acc: &mut Acc<'_, '_>,
     ) {
@@ -112,10 +149,10 @@ impl Analytic {
         let s4 = dot(h[3], h[1]).signum();
         let q5 = s.q[4];
         let Shoulder { r1g, z1, r1h2_g } = *shoulder;
-        // R5ᵀ = R(h5, −q5), applied twice below.
-        let r5t = rot(h[4], -q5);
+        // R5ᵀ = R(h5, −q5).
+        let r5t = (-sin5, cos5);
         // R6ᵀ R5ᵀ h2 = R_Gᵀ R1 h2: SP1 for −q6 (with its sine and cosine, for R6ᵀ below).
-        let (s6, sc6) = sp1_sin_cos(h[5], mat_vec(&r5t, h[1]), r1h2_g);
+        let (s6, sc6) = sp1_sin_cos(h[5], self.parallel.r5_h2.at(r5t), r1h2_g);
         s.take(s6);
         if s6.free {
             // Axis 6 parallel to axes 2, 3, 4: a self-motion of q2, q3, q4, q6. The
@@ -126,7 +163,7 @@ impl Analytic {
             s.q[3] = self.coupled_q4(x5, z1);
             let x = add(rotate(h[3], s.q[3], sub(x5, p[3])), p[3]);
             let elbow = self.elbow(1, 2, x);
-            let (mut two, k) = self.two_parallel((1, 2), x, z1, &elbow, opts, s);
+            let (mut two, k) = self.two_parallel((1, 2), z1, &elbow, opts, s);
             for t in two.iter_mut().take(k) {
                 let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
                 // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
@@ -142,7 +179,7 @@ impl Analytic {
         let q6 = -s6.theta;
         // R(h2, θ) = R1ᵀ R_G R6ᵀ R5ᵀ =: M, θ = q2 ± q3 ± q4: applied to a normal v of h2.
         let v = self.normal[1];
-        let w = mat_vec(&r1g, rotate_sin_cos(h[5], sc6, mat_vec(&r5t, v)));
+        let w = mat_vec(&r1g, rotate_sin_cos(h[5], sc6, self.parallel.r5_v.at(r5t)));
         let (theta, sc) = if s6.conditioned {
             // The SP1 of q6 held to CONDITIONED_TOL (rounding): M h2 = h2 to about 1e-12, so
             // M is R(h2, θ) to that, w = M v is a unit vector normal to h2 to that, and the
@@ -161,7 +198,7 @@ impl Analytic {
         // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(x5 − p4).
         let z = sub(z1, rotate_sin_cos(h[1], sc, sub(x5, p[3])));
         s.q[5] = q6;
-        let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, s);
+        let (mut two, k) = self.two_parallel((1, 2), z, &self.elbow_q3, opts, s);
         for t in two.iter_mut().take(k) {
             t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
             acc.push(*t);

@@ -40,7 +40,7 @@ impl Analytic {
         let y = apply(g, c);
         let s3 = dot(h[2], h[1]).signum();
         let s4 = dot(h[3], h[1]).signum();
-        let s1 = sp4(sub(y, p[0]), h[0], h[1], dot(h[1], sub(c, p[0])));
+        let (s1, sc1) = self.q1_sp4(y);
         // The squared distance of y from the waist axis (no square root on the common path).
         let y1 = sub(y, p[0]);
         let along = dot(h[0], y1);
@@ -49,11 +49,13 @@ impl Analytic {
         for j in 0..s1.count {
             let mut part = Partial::new();
             let mut q1 = self.pick(&s1, j, 0, opts, &mut part);
+            let mut sc = sin_cos_of(&s1, &sc1, j, q1);
             if near_axis {
                 q1 = self.waist_yaw(g, q1, lever2.max(0.0).sqrt(), s1.free, opts);
+                sc = sin_cos(q1);
             }
             part.q[0] = q1;
-            let Shoulder { r1g, z1, .. } = self.shoulder(g, y, q1);
+            let Shoulder { r1g, z1, .. } = self.shoulder(g, y, sc);
             let theta = if self.n == 5 {
                 // R(h2, θ) R(h5, q5) = R1ᵀ R_G: the roll axis fixes θ, a normal of it q5.
                 let th = sp1(h[1], h[4], mat_vec(&r1g, h[4])).theta;
@@ -67,7 +69,7 @@ impl Analytic {
             };
             // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
             let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
-            let (mut two, k) = self.two_parallel((1, 2), p[3], z, &self.sp3_q3, opts, part);
+            let (mut two, k) = self.two_parallel((1, 2), z, &self.elbow_q3, opts, part);
             for t in two.iter_mut().take(k) {
                 t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
                 acc.push(*t);

@@ -87,9 +87,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     ];
     const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
     let (ax, ay) = (x.abs(), y.abs());
-    // Both in (0, ∞) (NaN fails every comparison): four float comparisons, where
-    // `is_finite` would test the bits.
-    if !(ax > 0.0 && ay > 0.0 && ax < f64::INFINITY && ay < f64::INFINITY) {
+    // Both in (0, ∞) when their product is (NaN fails every comparison; a product that
+    // underflows or overflows sends finite arguments to the library too, which is only
+    // slower): one product and two comparisons, where four comparisons of the arguments
+    // compile to tests of their bits.
+    let both = ax * ay;
+    if !(both > 0.0 && both < f64::INFINITY) {
         return y.atan2(x);
     }
     // atan(ay / ax) in [0, π/2], as fdlibm's atan of a non-negative argument.
@@ -139,7 +142,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// The rotation `R(k, θ) = I + sin θ K + (1 − cos θ) K²` (Rodrigues), `k` a unit vector.
 #[inline(always)]
 pub fn rot(k: Vec3, theta: f64) -> Mat3 {
-    let (s, c) = sin_cos(theta);
+    rot_sin_cos(k, sin_cos(theta))
+}
+
+/// [`rot`] by the angle of sine and cosine `(s, c)` (a subproblem's, without a new `sin_cos`).
+#[inline(always)]
+pub fn rot_sin_cos(k: Vec3, (s, c): (f64, f64)) -> Mat3 {
     let v = 1.0 - c;
     let [x, y, z] = k;
     [
@@ -163,6 +171,40 @@ pub fn rotate_sin_cos(k: Vec3, (s, c): (f64, f64), v: Vec3) -> Vec3 {
     let kv = dot(k, v) * (1.0 - c);
     let kxv = cross(k, v);
     std::array::from_fn(|i| v[i] * c + kxv[i] * s + k[i] * kv)
+}
+
+/// A fixed vector `v` turned about a fixed unit axis `k`, its parts set up once (constants
+/// of an arm): with `e = k (k·v)` (along the axis), `a = v − e`, `b = k × v`, Rodrigues'
+/// `R(k, θ) v = a cos θ + b sin θ + e`, and `hᵀ R(k, θ) v` has the [`trig_terms`]
+/// `[hᵀe, hᵀa, hᵀb]`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Turned {
+    a: Vec3,
+    b: Vec3,
+    e: Vec3,
+}
+
+impl Turned {
+    pub fn new(k: Vec3, v: Vec3) -> Turned {
+        let e = scale(k, dot(k, v));
+        Turned {
+            a: sub(v, e),
+            b: cross(k, v),
+            e,
+        }
+    }
+
+    /// `R(k, θ) v` for `(sin θ, cos θ) = (s, c)`.
+    #[inline(always)]
+    pub fn at(&self, (s, c): (f64, f64)) -> Vec3 {
+        std::array::from_fn(|i| self.a[i] * c + self.b[i] * s + self.e[i])
+    }
+
+    /// `[C, A, B]` of `hᵀ R(k, θ) v = C + A cos θ + B sin θ`, as [`trig_terms`]`(h, k, v)`.
+    #[inline(always)]
+    pub fn terms(&self, h: Vec3) -> [f64; 3] {
+        [dot(h, self.e), dot(h, self.a), dot(h, self.b)]
+    }
 }
 
 #[inline]
@@ -283,6 +325,22 @@ mod tests {
             worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
         }
         assert!(worst <= 2.0 * f64::EPSILON, "worst error {worst:e}");
+        // Arguments whose product underflows or overflows (the library's path) and ratios
+        // that do (the fast path, with an infinite or subnormal ratio), in every quadrant.
+        for (y, x) in [
+            (1e-200, 1e-200),
+            (1e200, 1e200),
+            (1e300, 1e-300),
+            (1e-300, 1e300),
+            (1e-160, 1e-160),
+            (3e-310, 0.5),
+        ] {
+            for (sy, sx) in [(1.0f64, 1.0f64), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                let (y, x) = (sy * y, sx * x);
+                let want = y.atan2(x);
+                assert!((atan2(y, x) - want).abs() <= 2.0 * f64::EPSILON * want.abs().max(1e-300));
+            }
+        }
         for (y, x) in [
             (0.0, 1.0),
             (-0.0, -1.0),

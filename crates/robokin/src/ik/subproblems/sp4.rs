@@ -22,7 +22,13 @@ pub struct Sp4 {
 impl Sp4 {
     #[inline]
     pub fn new(h: Vec3, k: Vec3, p: Vec3) -> Sp4 {
-        let [c, a, b] = trig_terms(h, k, p);
+        Sp4::from_terms(trig_terms(h, k, p), norm(h) * norm(p))
+    }
+
+    /// The SP4 of `C + A cos θ + B sin θ = d` from `[C, A, B]` (see [`trig_terms`]; a caller
+    /// with fixed `k`, `p` has them as three dot products of `h`) and `size = ‖h‖ ‖p‖`.
+    #[inline]
+    pub fn from_terms([c, a, b]: [f64; 3], size: f64) -> Sp4 {
         // Not hypot: the lengths of an arm are nowhere near overflow, and sqrt is much cheaper.
         let r = (a * a + b * b).sqrt();
         Sp4 {
@@ -30,7 +36,7 @@ impl Sp4 {
             r,
             phi: atan2(b, a),
             sc_phi: if r > 0.0 { (b / r, a / r) } else { (0.0, 1.0) },
-            size: norm(h) * norm(p),
+            size,
         }
     }
 
@@ -78,9 +84,11 @@ impl Sp4 {
             };
             return (angles, [sc; 2]);
         }
-        let delta = x.acos();
-        // sin δ = √(1 − x²), with (1 − x)(1 + x) keeping its digits near ±1.
+        // sin δ = √(1 − x²), with (1 − x)(1 + x) keeping its digits near ±1; δ = acos x as
+        // the angle of (x, sin δ), which keeps them too (both are exact to a few ulps) and
+        // costs an inlined atan2 instead of the library's acos.
         let sd = ((1.0 - x) * (1.0 + x)).sqrt();
+        let delta = atan2(sd, x);
         let angles = Angles {
             theta: [phi + delta, phi - delta],
             count: 2,
@@ -115,8 +123,21 @@ impl Sp4 {
     /// `atan2`.
     #[inline]
     pub fn solve_toward(&self, h: Vec3, k: Vec3, p: Vec3, t: Vec3) -> Angles {
-        let plain = self.solve(dot(h, t));
-        if plain.conditioned || plain.free {
+        self.solve_toward_sin_cos(h, k, p, t).0
+    }
+
+    /// [`Sp4::solve_toward`] with the sine and cosine of each angle (as
+    /// [`Sp4::solve_sin_cos`]; near the double root those of the angles found there).
+    #[inline]
+    pub fn solve_toward_sin_cos(
+        &self,
+        h: Vec3,
+        k: Vec3,
+        p: Vec3,
+        t: Vec3,
+    ) -> (Angles, [(f64, f64); 2]) {
+        let plain = self.solve_sin_cos(dot(h, t));
+        if plain.0.conditioned || plain.0.free {
             return plain;
         }
         self.near_double(&[h, k, p, t], plain)
@@ -126,7 +147,11 @@ impl Sp4 {
     /// [`Sp4::solve`]), kept out of line: the common well-conditioned call stays small.
     #[cold]
     #[inline(never)]
-    fn near_double(&self, &[h, k, p, t]: &[Vec3; 4], plain: Angles) -> Angles {
+    fn near_double(
+        &self,
+        &[h, k, p, t]: &[Vec3; 4],
+        plain: (Angles, [(f64, f64); 2]),
+    ) -> (Angles, [(f64, f64); 2]) {
         let angle = |a: Vec3, b: Vec3| atan2(norm(cross(a, b)), dot(a, b));
         let (sp, cp) = self.sc_phi;
         let beta = angle(h, t);
@@ -145,13 +170,15 @@ impl Sp4 {
             down / r - 1.0
         };
         let delta = atan2((up * down).sqrt() / r, x);
-        Angles {
-            theta: [self.phi + delta, self.phi - delta],
+        let theta = [self.phi + delta, self.phi - delta];
+        let angles = Angles {
+            theta,
             count: 2,
             exact: true,
             free: false,
             conditioned: false,
-        }
+        };
+        (angles, theta.map(sin_cos))
     }
 }
 
