@@ -523,15 +523,19 @@ impl Analytic {
         out.off_task = best_off > RESIDUAL_TOL;
         // Branches without a real solution give least-squares candidates: they are answers
         // only when nothing is exact.
-        if out.sol[..out.count].iter().any(|s| s.exact) {
-            let mut k = 0;
-            for i in 0..out.count {
-                if out.sol[i].exact {
-                    out.sol[k] = out.sol[i];
-                    k += 1;
+        let solutions = &out.sol[..out.count];
+        if let Some(first) = solutions.iter().position(|s| !s.exact) {
+            if solutions.iter().any(|s| s.exact) {
+                // The exact ones from the first candidate on moved up (those before it stay).
+                let mut k = first;
+                for i in first..out.count {
+                    if out.sol[i].exact {
+                        out.sol[k] = out.sol[i];
+                        k += 1;
+                    }
                 }
+                out.count = k;
             }
-            out.count = k;
         }
     }
 }
@@ -594,6 +598,7 @@ impl Acc<'_, '_> {
 
     /// Wraps the revolute angles of `q` to (−π, π] and, with `opts.limits`, shifts them by a
     /// turn into the limits where that helps: whether every joint is then within them.
+    #[inline(never)]
     fn within_limits(&self, q: &mut [f64; MAX_JOINTS]) -> bool {
         let s = self.s;
         let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
@@ -615,17 +620,16 @@ impl Acc<'_, '_> {
         true
     }
 
+    /// A solution kept: wrapped, within the limits, not a repeat; the common path (an exact
+    /// 6-joint solution of conditioned subproblems, limits holding a turn) is kept short, the
+    /// rest out of line.
     fn keep(&mut self, mut part: Partial) {
         let s = self.s;
         if s.reversed() {
             part = part.reversed();
         }
-        if s.family.reduced() {
-            let (task, off) = s.residual(self.target, &part.q[..s.n]);
-            part.exact = task <= RESIDUAL_TOL;
-            self.best_off = self.best_off.min(off);
-        } else if !part.conditioned {
-            part.exact = s.refine(self.target, &mut part.q);
+        if s.family.reduced() || !part.conditioned {
+            self.check(&mut part);
         }
         let mut q = part.q;
         if s.turn_inside {
@@ -636,6 +640,42 @@ impl Acc<'_, '_> {
         } else if !self.within_limits(&mut q) {
             return;
         }
+        // Two solutions part at the first subproblem whose roots they take differently, on
+        // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
+        // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
+        if !part.conditioned && self.merged(&q, part.exact) {
+            return;
+        }
+        let out = &mut *self.out;
+        if out.count < MAX_SOLUTIONS {
+            out.sol[out.count] = Solution {
+                q,
+                exact: part.exact,
+                free: part.free,
+            };
+            out.count += 1;
+        }
+    }
+
+    /// The pose check of a solution not built from conditioned subproblems only: a reduced
+    /// arm's residual on and off its task, a 6-joint arm's refinement.
+    #[inline(never)]
+    fn check(&mut self, part: &mut Partial) {
+        let s = self.s;
+        if s.family.reduced() {
+            let (task, off) = s.residual(self.target, &part.q[..s.n]);
+            part.exact = task <= RESIDUAL_TOL;
+            self.best_off = self.best_off.min(off);
+        } else {
+            part.exact = s.refine(self.target, &mut part.q);
+        }
+    }
+
+    /// Whether `q` repeats a solution kept (within [`DUPLICATE_TOL`] in every joint); that one
+    /// then takes its `exact`.
+    #[inline(never)]
+    fn merged(&mut self, q: &[f64; MAX_JOINTS], exact: bool) -> bool {
+        let s = self.s;
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {
                 let d = (a[i] - q[i]).abs();
@@ -645,23 +685,12 @@ impl Acc<'_, '_> {
             })
         };
         let out = &mut *self.out;
-        // Two solutions part at the first subproblem whose roots they take differently, on
-        // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
-        // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
-        let unique = part.conditioned;
-        if !unique {
-            if let Some(prev) = out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
-                prev.exact |= part.exact;
-                return;
+        match out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
+            Some(prev) => {
+                prev.exact |= exact;
+                true
             }
-        }
-        if out.count < MAX_SOLUTIONS {
-            out.sol[out.count] = Solution {
-                q,
-                exact: part.exact,
-                free: part.free,
-            };
-            out.count += 1;
+            None => false,
         }
     }
 }

@@ -87,12 +87,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     ];
     const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
     let (ax, ay) = (x.abs(), y.abs());
-    // Both in (0, ∞) when their product is (NaN fails every comparison; a product that
-    // underflows or overflows sends finite arguments to the library too, which is only
-    // slower): one product and two comparisons, where four comparisons of the arguments
-    // compile to tests of their bits.
+    // Both in (0, ∞) when their product is within (1e-300, 1e300) (NaN fails every
+    // comparison; tiny or huge products send finite arguments to the library too, which is
+    // only slower): one product and two comparisons. Bounds at 0 and ∞ are compiled into
+    // tests of the bits (a floating-point class), four times the instructions.
     let both = ax * ay;
-    if !(both > 0.0 && both < f64::INFINITY) {
+    if !(both > 1e-300 && both < 1e300) {
         return y.atan2(x);
     }
     // atan(ay / ax) in [0, π/2], as fdlibm's atan of a non-negative argument.

@@ -46,8 +46,9 @@ impl Sp4 {
     }
 
     /// [`Sp4::solve`] with the sine and cosine of each angle, from the terms at hand (cheaper
-    /// than `sin_cos` of the angle).
-    #[inline]
+    /// than `sin_cos` of the angle). Always inlined: out of line, its result goes through
+    /// memory.
+    #[inline(always)]
     pub fn solve_sin_cos(&self, d: f64) -> (Angles, [(f64, f64); 2]) {
         let Sp4 {
             c,
