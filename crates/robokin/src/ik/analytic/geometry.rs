@@ -68,7 +68,15 @@ pub(crate) fn wrap(x: f64) -> f64 {
     if x > -PI && x <= PI {
         return x;
     }
-    let r = minus_turns(x);
+    // A sum or difference of two such angles is at most a turn off: one shift, as
+    // `minus_turns` would make it.
+    let r = if x > PI && x <= 3.0 * PI {
+        x - TAU
+    } else if x <= -PI && x > -3.0 * PI {
+        x + TAU
+    } else {
+        minus_turns(x)
+    };
     if r <= -PI {
         r + TAU
     } else if r > PI {

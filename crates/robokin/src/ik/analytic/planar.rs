@@ -44,7 +44,8 @@ impl Analytic {
     }
 
     /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b` (`elbow`, set up by
-    /// [`Analytic::elbow`] for the same `a`, `b`, `x`), SP1 for `q_a`.
+    /// [`Analytic::elbow`] for the same `a`, `b`, `x`), SP1 for `q_a`; each solution (`part`
+    /// with `q_a`, `q_b` and their flags) handed to `emit`.
     pub(super) fn two_parallel(
         &self,
         (a, b): (usize, usize),
@@ -52,11 +53,11 @@ impl Analytic {
         elbow: &Elbow,
         opts: Options,
         part: Partial,
-    ) -> ([Partial; 2], usize) {
-        let mut out = [part; 2];
+        mut emit: impl FnMut(Partial),
+    ) {
         let (pa, pb, ha) = (self.p[a], self.p[b], self.h[a]);
         let (sb, sc) = elbow.sp3.solve_sin_cos(norm(sub(z, pa)));
-        for (j, slot) in out.iter_mut().enumerate().take(sb.count) {
+        for j in 0..sb.count {
             let mut s = part;
             let qb = self.pick(&sb, j, b, opts, &mut s);
             let w = add(elbow.arm.at(sin_cos_of(&sb, &sc, j, qb)), pb);
@@ -71,9 +72,8 @@ impl Analytic {
             let qa = self.pick(&one, 0, a, opts, &mut s);
             s.q[a] = qa;
             s.q[b] = qb;
-            *slot = s;
+            emit(s);
         }
-        (out, sb.count)
     }
 
     pub(super) fn planar(&self, t: &Transform, g: &Transform, acc: &mut Acc<'_, '_>) {
@@ -100,14 +100,13 @@ impl Analytic {
         };
         z = sub(z, scale(h, dot(h, sub(z, x))));
         let elbow = self.elbow(r0, r1, x);
-        let (mut two, k) = self.two_parallel((r0, r1), z, &elbow, opts, part);
-        for s in two.iter_mut().take(k) {
+        self.two_parallel((r0, r1), z, &elbow, opts, part, |mut s| {
             if self.nrev == 3 {
                 let rest = theta - sign(r0) * s.q[r0] - sign(r1) * s.q[r1];
                 s.q[r2] = sign(r2) * rest;
             }
-            acc.push(*s);
-        }
+            acc.push(s);
+        });
     }
 
     /// R R P R: the heading `q1 ± q2` from the boom direction (SP1), the boom length from a

@@ -240,8 +240,11 @@ impl Analytic {
         };
         let mut part = Partial::new();
         part.q[m] = q;
-        let (two, k) = self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part);
-        out[..k].copy_from_slice(&two[..k]);
+        let mut k = 0;
+        self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part, |s| {
+            out[k] = s;
+            k += 1;
+        });
         k
     }
 

@@ -180,11 +180,10 @@ impl Analytic {
             let qj = self.pick(angles, j, joint, opts, &mut part);
             part.q[joint] = qj;
             let (x, z) = place(qj);
-            let (two, k) = self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part);
-            for s in &two[..k] {
-                out[count] = *s;
+            self.two_parallel((a, b), z, &self.elbow(a, b, x), opts, part, |s| {
+                out[count] = s;
                 count += 1;
-            }
+            });
         }
         count
     }

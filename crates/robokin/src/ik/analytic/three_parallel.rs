@@ -16,6 +16,10 @@ pub(super) struct ParallelAxes {
     /// `h2` and the normal `v` of `h2` turned about axis 5 (by `−q5`: `R5ᵀ h2`, `R5ᵀ v`).
     r5_h2: Turned,
     r5_v: Turned,
+    /// `h2 × v`.
+    h2_v: Vec3,
+    /// Axes 5 and 6 intersecting (`x5 = c`): `c − p4` turned about axis 2.
+    c4: Turned,
 }
 
 impl ParallelAxes {
@@ -27,6 +31,8 @@ impl ParallelAxes {
             d1: dot(h[1], sub(s.c, p[0])),
             r5_h2: Turned::new(h[4], h[1]),
             r5_v: Turned::new(h[4], s.normal[1]),
+            h2_v: cross(h[1], s.normal[1]),
+            c4: Turned::new(h[1], sub(s.c, p[3])),
         }
     }
 }
@@ -35,6 +41,7 @@ impl Analytic {
     /// q1 of a three-parallel or waist arm from the point `y = G c`, with the sine and cosine
     /// of its roots: `h2 · (e1⁻¹ y) = h2 · c` (the rotations about axes parallel to h2 keep
     /// that component), SP4 `(y − p1)ᵀ R(h1, q1) h2 = h2 · (c − p1)`.
+    #[inline(always)]
     pub(super) fn q1_sp4(&self, y: Vec3) -> (Angles, [(f64, f64); 2]) {
         let k = &self.parallel;
         let y1 = sub(y, self.p[0]);
@@ -73,7 +80,8 @@ impl Analytic {
                         s.q[4] = q5;
                         // c is on axis 5: e5 keeps it.
                         let sc = sin_cos_of(&s5, &sc5, j5, q5);
-                        self.three_parallel_rest(&shoulder, c, sc, s, acc);
+                        let x5 = (c, &self.parallel.c4);
+                        self.three_parallel_rest(&shoulder, x5, sc, s, acc);
                     }
                 }
             }
@@ -114,6 +122,7 @@ impl Analytic {
                     let sc5 = sin_cos(s.q[4]);
                     let x5 = add(rotate_sin_cos(h[4], sc5, sub(c, p[4])), p[4]);
                     let shoulder = self.shoulder(g, y, sin_cos(q1));
+                    let x5 = (x5, &Turned::new(h[1], sub(x5, p[3])));
                     self.three_parallel_rest(&shoulder, x5, sc5, s, acc);
                 }
             }
@@ -122,6 +131,7 @@ impl Analytic {
 
     /// What the rest of a three-parallel solve needs of q1 (once per root of q1, of sine and
     /// cosine `sc1`): `R1ᵀ R_G`, `z1 = e1⁻¹ y` and `R_Gᵀ R1 h2`.
+    #[inline(always)]
     pub(super) fn shoulder(&self, g: &Transform, y: Vec3, sc1: (f64, f64)) -> Shoulder {
         let (h, p) = (self.h, self.p);
         let r1 = rot_sin_cos(h[0], sc1);
@@ -133,12 +143,13 @@ impl Analytic {
     }
 
     /// Three parallel axes, q1 and q5 (of sine and cosine `(sin5, cos5)`) in `s`: `x5 = e5 c`
-    /// is where joints 2, 3, 4 must put the point `c` of axis 6 (`y = G c`). q6 from SP1, the
-    /// summed angle of the parallel axes from SP1, q2, q3 from SP3, SP1.
+    /// is where joints 2, 3, 4 must put the point `c` of axis 6 (`y = G c`), given with
+    /// `x5 − p4` turned about axis 2. q6 from SP1, the summed angle of the parallel axes from
+    /// SP1, q2, q3 from SP3, SP1.
     pub(super) fn three_parallel_rest(
         &self,
         shoulder: &Shoulder,
-        x5: Vec3,
+        (x5, x5_4): (Vec3, &Turned),
         (sin5, cos5): (f64, f64),
         mut s: Partial,
         acc: &mut Acc<'_, '_>,
@@ -163,8 +174,7 @@ impl Analytic {
             s.q[3] = self.coupled_q4(x5, z1);
             let x = add(rotate(h[3], s.q[3], sub(x5, p[3])), p[3]);
             let elbow = self.elbow(1, 2, x);
-            let (mut two, k) = self.two_parallel((1, 2), z1, &elbow, opts, s);
-            for t in two.iter_mut().take(k) {
+            self.two_parallel((1, 2), z1, &elbow, opts, s, |mut t| {
                 let theta = t.q[1] + s3 * t.q[2] + s4 * t.q[3];
                 // R6 = (R(h2, θ) R5)ᵀ R1ᵀ R_G, applied to a normal of h6.
                 let v = self.normal[5];
@@ -172,8 +182,8 @@ impl Analytic {
                 let s6 = sp1(h[5], v, w);
                 t.take(s6);
                 t.q[5] = s6.theta;
-                acc.push(*t);
-            }
+                acc.push(t);
+            });
             return;
         }
         let q6 = -s6.theta;
@@ -188,7 +198,7 @@ impl Analytic {
             // and cosine (‖(·, ·)‖ = 1 to about 1e-12). A tilt ε of w off the plane moves the
             // angle by O(ε²) and the pose by ε times the arm's length: 1e-12 L, far inside the
             // 1e-10 of a reproduced pose.
-            let (y, x) = (dot(cross(h[1], v), w), dot(v, w));
+            let (y, x) = (dot(self.parallel.h2_v, w), dot(v, w));
             (atan2(y, x), (y, x))
         } else {
             let (st, sc) = sp1_sin_cos(h[1], v, w);
@@ -196,13 +206,12 @@ impl Analytic {
             (st.theta, sc)
         };
         // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(x5 − p4).
-        let z = sub(z1, rotate_sin_cos(h[1], sc, sub(x5, p[3])));
+        let z = sub(z1, x5_4.at(sc));
         s.q[5] = q6;
-        let (mut two, k) = self.two_parallel((1, 2), z, &self.elbow_q3, opts, s);
-        for t in two.iter_mut().take(k) {
+        self.two_parallel((1, 2), z, &self.elbow_q3, opts, s, |mut t| {
             t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
-            acc.push(*t);
-        }
+            acc.push(t);
+        });
     }
 
     /// Three parallel axes, wrist aligned: the planar 3R arm of joints 2, 3, 4 places `c` at

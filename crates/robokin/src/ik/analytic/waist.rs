@@ -69,11 +69,10 @@ impl Analytic {
             };
             // e2 e3 p4 = e1⁻¹ y − R(h2, θ)(c − p4).
             let z = sub(z1, rotate(h[1], theta, sub(c, p[3])));
-            let (mut two, k) = self.two_parallel((1, 2), z, &self.elbow_q3, opts, part);
-            for t in two.iter_mut().take(k) {
+            self.two_parallel((1, 2), z, &self.elbow_q3, opts, part, |mut t| {
                 t.q[3] = s4 * (theta - t.q[1] - s3 * t.q[2]);
-                acc.push(*t);
-            }
+                acc.push(t);
+            });
         }
     }
 

@@ -10,7 +10,8 @@ pub fn sp1(k: Vec3, p1: Vec3, p2: Vec3) -> Angle {
 /// [`sp1`] with `(sin θ, cos θ)`, from the terms at hand: with `a`, `b` the projections of
 /// `p1`, `p2` on the plane normal to `k`, `θ = atan2(k · (a × b), a · b)` and the two
 /// arguments are `‖a‖ ‖b‖ (sin θ, cos θ)`, so one division gives both (the free angle: (0, 1)).
-#[inline]
+/// Always inlined: out of line, its result goes through memory.
+#[inline(always)]
 pub fn sp1_sin_cos(k: Vec3, p1: Vec3, p2: Vec3) -> (Angle, (f64, f64)) {
     let (angle, (y, x), r) = sp1_terms(k, p1, p2);
     let sc = if angle.free || r == 0.0 {

@@ -129,7 +129,7 @@ impl Sp4 {
 
     /// [`Sp4::solve_toward`] with the sine and cosine of each angle (as
     /// [`Sp4::solve_sin_cos`]; near the double root those of the angles found there).
-    #[inline]
+    #[inline(always)]
     pub fn solve_toward_sin_cos(
         &self,
         h: Vec3,
