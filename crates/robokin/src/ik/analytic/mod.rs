@@ -514,7 +514,7 @@ impl Analytic {
                 self.waist(&g, &mut acc);
             }
             Family::SphericalWrist(pos, _) => self.spherical(&g, pos, &mut acc),
-            Family::ThreeParallel(tail, _) => self.three_parallel(&g, tail, &mut acc),
+            Family::ThreeParallel(tail, _) => self.three_parallel_dispatch(&g, tail, &mut acc),
             Family::General6R => self.general6r(&g, &mut acc),
         }
         acc.settle();
@@ -572,6 +572,7 @@ impl Acc<'_, '_> {
     }
 
     /// Adds a solution; a reduced arm's is exact (and on the task) by its pose residual.
+    #[inline(always)]
     fn push(&mut self, part: Partial) {
         if self.goal == Goal::Any {
             if self.done() {
@@ -623,6 +624,7 @@ impl Acc<'_, '_> {
     /// A solution kept: wrapped, within the limits, not a repeat; the common path (an exact
     /// 6-joint solution of conditioned subproblems, limits holding a turn) is kept short, the
     /// rest out of line.
+    #[inline(always)]
     fn keep(&mut self, mut part: Partial) {
         let s = self.s;
         if s.reversed() {
@@ -631,25 +633,25 @@ impl Acc<'_, '_> {
         if s.family.reduced() || !part.conditioned {
             self.check(&mut part);
         }
-        let mut q = part.q;
+        let q = &mut part.q;
         if s.turn_inside {
             // Every wrapped angle is within the limits: no shift, no test.
             for qi in &mut q[..s.n] {
                 *qi = wrap(*qi);
             }
-        } else if !self.within_limits(&mut q) {
+        } else if !self.within_limits(q) {
             return;
         }
         // Two solutions part at the first subproblem whose roots they take differently, on
         // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
         // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
-        if !part.conditioned && self.merged(&q, part.exact) {
+        if !part.conditioned && self.merged(&part.q, part.exact) {
             return;
         }
         let out = &mut *self.out;
         if out.count < MAX_SOLUTIONS {
             out.sol[out.count] = Solution {
-                q,
+                q: part.q,
                 exact: part.exact,
                 free: part.free,
             };

@@ -46,6 +46,7 @@ impl Analytic {
     /// `e_a e_b x = z` for parallel revolute axes `a`, `b`: SP3 for `q_b` (`elbow`, set up by
     /// [`Analytic::elbow`] for the same `a`, `b`, `x`), SP1 for `q_a`; each solution (`part`
     /// with `q_a`, `q_b` and their flags) handed to `emit`.
+    #[inline(always)]
     pub(super) fn two_parallel(
         &self,
         (a, b): (usize, usize),

@@ -48,6 +48,31 @@ impl Analytic {
         Sp4::from_terms(k.r1_h2.terms(y1), norm(y1)).solve_sin_cos(k.d1)
     }
 
+    /// [`Analytic::three_parallel`] in the best copy for this processor: with AVX2 the same
+    /// code in the VEX encoding (three operands: no register copies) and the same arithmetic
+    /// (no fused multiply–add), so the same bits.
+    #[inline(always)]
+    pub(super) fn three_parallel_dispatch(&self, g: &Transform, tail: Tail, acc: &mut Acc<'_, '_>) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, just checked.
+            return unsafe { self.three_parallel_avx2(g, tail, acc) };
+        }
+        self.three_parallel(g, tail, acc)
+    }
+
+    /// [`Analytic::three_parallel`] compiled for AVX2 (the solve, the parallel pair and
+    /// [`Acc::keep`] inlined into it).
+    ///
+    /// # Safety
+    /// Only on a processor with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn three_parallel_avx2(&self, g: &Transform, tail: Tail, acc: &mut Acc<'_, '_>) {
+        self.three_parallel(g, tail, acc)
+    }
+
+    #[inline(always)]
     pub(super) fn three_parallel(&self, g: &Transform, tail: Tail, acc: &mut Acc<'_, '_>) {
         let opts = acc.opts;
         let (h, p, c) = (self.h, self.p, self.c);
@@ -146,6 +171,7 @@ impl Analytic {
     /// is where joints 2, 3, 4 must put the point `c` of axis 6 (`y = G c`), given with
     /// `x5 − p4` turned about axis 2. q6 from SP1, the summed angle of the parallel axes from
     /// SP1, q2, q3 from SP3, SP1.
+    #[inline(always)]
     pub(super) fn three_parallel_rest(
         &self,
         shoulder: &Shoulder,
@@ -232,5 +258,126 @@ impl Analytic {
         let along = dot(h[1], sub(c, p[2]));
         let s4 = sp3(h[3], sub(c, p[3]), sub(p[2], p[3]), r.hypot(along));
         s4.theta[0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{chain_from_dh, Convention, DhRow};
+
+    /// splitmix64 uniforms in [−1, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        }
+    }
+
+    /// A random 6R arm with three parallel axes 2, 3, 4 (`reversed`: 3, 4, 5), each of the
+    /// later two the same way or flipped (twist 0 or π), axes 5 and 6 (`reversed`: 1 and 2)
+    /// meeting or 0.2 apart (`meet`), random offsets, lengths and other twists. Row `i`'s
+    /// twist and length are those from axis `i + 1` to axis `i + 2`.
+    fn arm(rng: &mut Rng, reversed: bool, meet: bool) -> Chain {
+        let parallel = if reversed { [2, 3] } else { [1, 2] };
+        let tail = if reversed { 0 } else { 4 };
+        let rows: Vec<DhRow> = (0..6)
+            .map(|i| {
+                let alpha = if parallel.contains(&i) {
+                    if rng.next() < 0.0 {
+                        0.0
+                    } else {
+                        PI
+                    }
+                } else {
+                    rng.next().signum() * (0.4 + 2.3 * rng.next().abs())
+                };
+                let a = match (i == tail, meet) {
+                    (true, true) => 0.0,
+                    (true, false) => 0.2,
+                    _ => 0.5 * rng.next(),
+                };
+                DhRow {
+                    kind: Some(JointKind::Revolute),
+                    theta: PI * rng.next(),
+                    d: 0.3 * rng.next(),
+                    a,
+                    alpha,
+                    limits: None,
+                    name: String::new(),
+                }
+            })
+            .collect();
+        let id = Transform::IDENTITY;
+        chain_from_dh(&rows, Convention::Standard, id, id).expect("valid rows")
+    }
+
+    /// The solutions of `t` through the baseline or the AVX2 copy of the solve.
+    fn solve_with(s: &Analytic, t: &Transform, avx2: bool) -> Solutions {
+        let mut out = Solutions::default();
+        let mut g = t.compose(&s.m_inv);
+        if s.reversed() {
+            g = g.inverse();
+        }
+        let Family::ThreeParallel(tail, _) = s.family else {
+            panic!("not a three-parallel arm: {}", s.family.name())
+        };
+        let mut acc = Acc {
+            s,
+            opts: Options::default(),
+            out: &mut out,
+            target: t,
+            best_off: 0.0,
+            goal: Goal::All,
+            deferred: &mut [],
+            waiting: 0,
+        };
+        if avx2 {
+            // SAFETY: only called where the processor has AVX2.
+            unsafe { s.three_parallel_avx2(&g, tail, &mut acc) }
+        } else {
+            s.three_parallel(&g, tail, &mut acc)
+        }
+        out
+    }
+
+    #[test]
+    /// The AVX2 copy of the three-parallel solve (the same code in another encoding, no fused
+    /// multiply–add) gives every solution bit for bit as the baseline copy, on random arms of
+    /// the family's four kinds.
+    fn avx2_copy_gives_the_same_bits() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = Rng(16);
+        let mut compared = 0;
+        for k in 0..120 {
+            // Forward and reversed, axes 5, 6 (1, 2) meeting or not.
+            let chain = arm(&mut rng, k % 2 == 1, k % 4 < 2);
+            let s = Analytic::new(&chain).expect("a closed form");
+            assert!(
+                matches!(s.family, Family::ThreeParallel(..)),
+                "{}",
+                s.family.name()
+            );
+            for _ in 0..10 {
+                let q: Vec<f64> = (0..6).map(|_| PI * rng.next()).collect();
+                let t = fk(&chain, &q);
+                let (a, b) = (solve_with(&s, &t, false), solve_with(&s, &t, true));
+                assert_eq!(a.count, b.count);
+                assert!(a.count > 0);
+                for (x, y) in a.as_slice().iter().zip(b.as_slice()) {
+                    let bits = |s: &Solution| s.q.map(f64::to_bits);
+                    assert_eq!(bits(x), bits(y), "{:?} vs {:?}", x.q, y.q);
+                    assert_eq!((x.exact, x.free), (y.exact, y.free));
+                }
+                compared += a.count;
+            }
+        }
+        assert!(compared > 4000, "{compared} solutions compared");
     }
 }

@@ -370,6 +370,40 @@ mod tests {
     }
 
     #[test]
+    fn turned_parts_are_rodrigues_and_the_sp4_terms() {
+        let mut rng = Rng(17);
+        for _ in 0..1000 {
+            let (k, v, h, th) = (rng.unit(), rng.vec(), rng.vec(), rng.angle());
+            let turned = Turned::new(k, v);
+            let sc = th.sin_cos();
+            assert!(close(turned.at(sc), rotate(k, th, v), 1e-14));
+            let [c, a, b] = turned.terms(h);
+            let want = trig_terms(h, k, v);
+            assert!(
+                (c - want[0])
+                    .abs()
+                    .max((a - want[1]).abs())
+                    .max((b - want[2]).abs())
+                    < 1e-14
+            );
+            // hᵀ R(k, θ) v = C + A cos θ + B sin θ.
+            let hv = dot(h, rotate(k, th, v));
+            assert!((c + a * sc.1 + b * sc.0 - hv).abs() < 1e-14);
+            // The SP4 of those terms is that of the vectors.
+            let d = hv;
+            let (x, y) = (
+                Sp4::from_terms([c, a, b], norm(h) * norm(v)),
+                Sp4::new(h, k, v),
+            );
+            let (sx, sy) = (x.solve(d), y.solve(d));
+            assert_eq!((sx.count, sx.exact, sx.free), (sy.count, sy.exact, sy.free));
+            for (tx, ty) in sx.theta.iter().zip(&sy.theta) {
+                assert!((tx - ty).abs() < 1e-9, "{tx} vs {ty}");
+            }
+        }
+    }
+
+    #[test]
     fn matrix_helpers_agree() {
         let mut rng = Rng(5);
         let a = rot(rng.unit(), rng.angle());
