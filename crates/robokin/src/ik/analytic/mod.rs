@@ -599,7 +599,7 @@ impl Acc<'_, '_> {
 
     /// Wraps the revolute angles of `q` to (−π, π] and, with `opts.limits`, shifts them by a
     /// turn into the limits where that helps: whether every joint is then within them.
-    #[inline(never)]
+    #[inline]
     fn within_limits(&self, q: &mut [f64; MAX_JOINTS]) -> bool {
         let s = self.s;
         let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
