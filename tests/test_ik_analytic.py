@@ -155,7 +155,8 @@ def test_counts_and_sets_agree_with_eaik(name, seed):
 
 def random_arm(rng: np.random.Generator, family: str) -> rk.Robot:
     """A random 6R DH arm of a family: spherical wrist with axes 1, 2 intersecting (a1 = 0)
-    or axes 2, 3 parallel (α2 = 0), or UR-like (α2 = α3 = 0, a5 = 0)."""
+    or axes 2, 3 parallel (α2 = 0), or UR-like (α2 = α3 = 0, a5 = 0; ``ur-flipped``: α2, α3
+    each 0 or π, so axes 3 and 4 may point against axis 2)."""
 
     def alpha():
         return rng.choice([1, -1]) * rng.uniform(0.3, PI - 0.3)
@@ -163,11 +164,15 @@ def random_arm(rng: np.random.Generator, family: str) -> rk.Robot:
     def u(scale):
         return scale * rng.uniform(-1, 1)
 
-    if family == "ur":
+    if family in ("ur", "ur-flipped"):
+
+        def twist():
+            return 0.0 if family == "ur" else float(rng.choice([0.0, PI]))
+
         rows = [
             (u(0.3), u(0.2), alpha()),
-            (u(0.2), u(0.6), 0.0),
-            (u(0.2), u(0.6), 0.0),
+            (u(0.2), u(0.6), twist()),
+            (u(0.2), u(0.6), twist()),
             (u(0.2), u(0.1), alpha()),
             (u(0.2), 0.0, alpha()),
             (u(0.2), u(0.1), u(PI)),
@@ -211,6 +216,26 @@ def test_random_arms_with_base_and_tool(family):
     for q in robot.random_q(10, rng=1):
         check_round_trip(robot, q)
         compare_with_eaik(robot, q)
+
+
+def test_flipped_parallel_axes_equal_a_dense_multistart_search():
+    """UR-like arms whose axes 3 and 4 may point against axis 2 (twists 0 or π; EAIK 1.2.2
+    finds no solution of these), 8 arms x 4 poses: the round trip, and the solution set equals
+    that of the numeric search from 3,000 random starts a pose (each of its distinct converged
+    solutions within 1e-6 rad of one of robokin's, and as many)."""
+    rng = np.random.default_rng(16)
+    for _ in range(8):
+        robot = random_arm(rng, "ur-flipped")
+        q_true = robot.random_q(4, rng=rng)
+        T = robot.fk(q_true)
+        q, count, _ = robot._chain._multistart_ik(T, 3_000, int(rng.integers(2**32)))
+        for k, qk in enumerate(q_true):
+            ours = check_round_trip(robot, qk)
+            theirs = q[k, : count[k]]
+            assert max(task_error(robot, T[k], s) for s in theirs) < 1e-9
+            assert len(ours) == len(theirs), (qk, ours, theirs)
+            for s in theirs:
+                assert angle_dist(ours, s, robot.joint_types).min() < 1e-6, (s, ours)
 
 
 # ------------------------------------------------- the families of subproblems 5 and 6
