@@ -63,8 +63,9 @@ mod waist;
 
 use super::general6r::General6R;
 use super::subproblems::{
-    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rotate, rotate_sin_cos, sp1,
-    sp1_sin_cos, sp2, sp3, sp4, sp4_toward, sp5, sp6, Angle, Angles, Mat3, Sp3, Sp4,
+    atan2, mat_mul, mat_mul_t, mat_t_mul, mat_t_vec, mat_vec, rot, rot_sin_cos, rotate,
+    rotate_sin_cos, sp1, sp1_sin_cos, sp2, sp3, sp4, sp4_toward, sp5, sp6, Angle, Angles, Mat3,
+    Sp3, Sp4, Turned,
 };
 use crate::errors::{ClosedFormError, ModelError};
 use crate::kinematics::{fk, jacobian_into, Frame};
@@ -73,8 +74,10 @@ use crate::model::{Chain, JointKind};
 use crate::spatial::{add, cross, dot, norm, scale, sin_cos, sub, Transform, Vec3};
 pub(crate) use geometry::wrap;
 use geometry::*;
+use planar::Elbow;
 pub use positioning::Positioner;
 use std::f64::consts::{PI, TAU};
+use three_parallel::ParallelAxes;
 
 /// The most joints an analytic family has.
 pub const MAX_JOINTS: usize = 6;
@@ -307,6 +310,9 @@ pub struct Analytic {
     /// The limits widened by a rounding slack (a value at a limit is not a violation);
     /// infinite without limits.
     bounds: [(f64, f64); MAX_JOINTS],
+    /// Every joint revolute with its `bounds` holding [−π, π]: an angle wrapped to (−π, π] is
+    /// within them (no limit shift or test in [`Acc::keep`]).
+    turn_inside: bool,
     /// [`DUPLICATE_TOL`], times the length scale for prismatic joints.
     duplicate_tol: [f64; MAX_JOINTS],
     m: Transform,
@@ -323,10 +329,12 @@ pub struct Analytic {
     /// Cartesian: an orthonormal basis of the joint directions.
     basis: [Vec3; 3],
     length: f64,
-    /// Three parallel axes: the SP4 of q5 and the SP3 of q3, whose vectors are the arm's
+    /// Three parallel axes: the SP4 of q5 and the elbow (SP3) of q3, whose vectors are the arm's
     /// constants (set up once, solved per pose).
     sp4_q5: Sp4,
-    sp3_q3: Sp3,
+    elbow_q3: Elbow,
+    /// Three parallel axes and the waist arms: the arm's other constants.
+    parallel: ParallelAxes,
     /// The general 6R solver ([`Family::General6R`] only).
     general: Option<Box<General6R>>,
 }
@@ -506,7 +514,7 @@ impl Analytic {
                 self.waist(&g, &mut acc);
             }
             Family::SphericalWrist(pos, _) => self.spherical(&g, pos, &mut acc),
-            Family::ThreeParallel(tail, _) => self.three_parallel(&g, tail, &mut acc),
+            Family::ThreeParallel(tail, _) => self.three_parallel_dispatch(&g, tail, &mut acc),
             Family::General6R => self.general6r(&g, &mut acc),
         }
         acc.settle();
@@ -515,15 +523,19 @@ impl Analytic {
         out.off_task = best_off > RESIDUAL_TOL;
         // Branches without a real solution give least-squares candidates: they are answers
         // only when nothing is exact.
-        if out.sol[..out.count].iter().any(|s| s.exact) {
-            let mut k = 0;
-            for i in 0..out.count {
-                if out.sol[i].exact {
-                    out.sol[k] = out.sol[i];
-                    k += 1;
+        let solutions = &out.sol[..out.count];
+        if let Some(first) = solutions.iter().position(|s| !s.exact) {
+            if solutions.iter().any(|s| s.exact) {
+                // The exact ones from the first candidate on moved up (those before it stay).
+                let mut k = first;
+                for i in first..out.count {
+                    if out.sol[i].exact {
+                        out.sol[k] = out.sol[i];
+                        k += 1;
+                    }
                 }
+                out.count = k;
             }
-            out.count = k;
         }
     }
 }
@@ -560,6 +572,7 @@ impl Acc<'_, '_> {
     }
 
     /// Adds a solution; a reduced arm's is exact (and on the task) by its pose residual.
+    #[inline(always)]
     fn push(&mut self, part: Partial) {
         if self.goal == Goal::Any {
             if self.done() {
@@ -584,19 +597,11 @@ impl Acc<'_, '_> {
         }
     }
 
-    fn keep(&mut self, mut part: Partial) {
+    /// Wraps the revolute angles of `q` to (−π, π] and, with `opts.limits`, shifts them by a
+    /// turn into the limits where that helps: whether every joint is then within them.
+    #[inline]
+    fn within_limits(&self, q: &mut [f64; MAX_JOINTS]) -> bool {
         let s = self.s;
-        if s.reversed() {
-            part = part.reversed();
-        }
-        if s.family.reduced() {
-            let (task, off) = s.residual(self.target, &part.q[..s.n]);
-            part.exact = task <= RESIDUAL_TOL;
-            self.best_off = self.best_off.min(off);
-        } else if !part.conditioned {
-            part.exact = s.refine(self.target, &mut part.q);
-        }
-        let mut q = part.q;
         let joints = q.iter_mut().zip(&s.revolute).zip(&s.bounds).take(s.n);
         for ((qi, &revolute), &(lo, hi)) in joints {
             if revolute {
@@ -610,9 +615,69 @@ impl Acc<'_, '_> {
                 }
             }
             if self.opts.limits && (*qi < lo || *qi > hi) {
-                return;
+                return false;
             }
         }
+        true
+    }
+
+    /// A solution kept: wrapped, within the limits, not a repeat; the common path (an exact
+    /// 6-joint solution of conditioned subproblems, limits holding a turn) is kept short, the
+    /// rest out of line.
+    #[inline(always)]
+    fn keep(&mut self, mut part: Partial) {
+        let s = self.s;
+        if s.reversed() {
+            part = part.reversed();
+        }
+        if s.family.reduced() || !part.conditioned {
+            self.check(&mut part);
+        }
+        let q = &mut part.q;
+        if s.turn_inside {
+            // Every wrapped angle is within the limits: no shift, no test.
+            for qi in &mut q[..s.n] {
+                *qi = wrap(*qi);
+            }
+        } else if !self.within_limits(q) {
+            return;
+        }
+        // Two solutions part at the first subproblem whose roots they take differently, on
+        // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
+        // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
+        if !part.conditioned && self.merged(&part.q, part.exact) {
+            return;
+        }
+        let out = &mut *self.out;
+        if out.count < MAX_SOLUTIONS {
+            out.sol[out.count] = Solution {
+                q: part.q,
+                exact: part.exact,
+                free: part.free,
+            };
+            out.count += 1;
+        }
+    }
+
+    /// The pose check of a solution not built from conditioned subproblems only: a reduced
+    /// arm's residual on and off its task, a 6-joint arm's refinement.
+    #[inline(never)]
+    fn check(&mut self, part: &mut Partial) {
+        let s = self.s;
+        if s.family.reduced() {
+            let (task, off) = s.residual(self.target, &part.q[..s.n]);
+            part.exact = task <= RESIDUAL_TOL;
+            self.best_off = self.best_off.min(off);
+        } else {
+            part.exact = s.refine(self.target, &mut part.q);
+        }
+    }
+
+    /// Whether `q` repeats a solution kept (within [`DUPLICATE_TOL`] in every joint); that one
+    /// then takes its `exact`.
+    #[inline(never)]
+    fn merged(&mut self, q: &[f64; MAX_JOINTS], exact: bool) -> bool {
+        let s = self.s;
         let same = |a: &[f64; MAX_JOINTS]| {
             (0..s.n).all(|i| {
                 let d = (a[i] - q[i]).abs();
@@ -622,23 +687,12 @@ impl Acc<'_, '_> {
             })
         };
         let out = &mut *self.out;
-        // Two solutions part at the first subproblem whose roots they take differently, on
-        // both their paths; on a conditioned path its roots are at least 2 CONDITION_MIN apart
-        // (far beyond DUPLICATE_TOL), so only a solution off such a path can repeat another.
-        let unique = part.conditioned;
-        if !unique {
-            if let Some(prev) = out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
-                prev.exact |= part.exact;
-                return;
+        match out.sol[..out.count].iter_mut().find(|x| same(&x.q)) {
+            Some(prev) => {
+                prev.exact |= exact;
+                true
             }
-        }
-        if out.count < MAX_SOLUTIONS {
-            out.sol[out.count] = Solution {
-                q,
-                exact: part.exact,
-                free: part.free,
-            };
-            out.count += 1;
+            None => false,
         }
     }
 }
