@@ -10,11 +10,14 @@ use robokin::ik::redundant::{lock_joint, FreeSolutions, Redundant};
 use robokin::kinematics::fk;
 use robokin::rng::SplitMix64;
 use robokin::spatial::Transform;
-use robokin::{Chain, DhRow};
+use robokin::Chain;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 mod common;
 use common::{chain, row, R};
+#[allow(dead_code)]
+#[path = "../benches/common/seven.rs"]
+mod seven;
 
 fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * rng.next_f64()
@@ -49,26 +52,10 @@ fn random_pose(rng: &mut SplitMix64) -> Transform {
     Transform { r, p }
 }
 
-/// The iiwa 14's layout (d = 0.36, 0.42, 0.40, 0.126 m, KUKA's limits ±170°, ±120°, …).
+/// The iiwa 14 (`benches/common/seven.rs`: d = 0.36, 0.42, 0.40, 0.126 m, KUKA's limits)
+/// between a random base and tool.
 fn srs(rng: &mut SplitMix64) -> Chain {
-    let deg = PI / 180.0;
-    let dims = [
-        (0.36, -FRAC_PI_2, 170.0),
-        (0.0, FRAC_PI_2, 120.0),
-        (0.42, FRAC_PI_2, 170.0),
-        (0.0, -FRAC_PI_2, 120.0),
-        (0.4, -FRAC_PI_2, 170.0),
-        (0.0, FRAC_PI_2, 120.0),
-        (0.126, 0.0, 175.0),
-    ];
-    let rows: Vec<DhRow> = dims
-        .iter()
-        .map(|&(d, alpha, lim)| DhRow {
-            limits: Some((-lim * deg, lim * deg)),
-            ..row(R, 0.0, d, 0.0, alpha)
-        })
-        .collect();
-    chain(&rows, random_pose(rng), random_pose(rng))
+    chain(&seven::iiwa_rows(), random_pose(rng), random_pose(rng))
 }
 
 /// A UR5-like 6R arm with a random joint inserted before joint `at` (0-based), no limits.

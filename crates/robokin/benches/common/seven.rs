@@ -34,7 +34,8 @@ pub fn panda() -> Chain {
         .expect("the Panda's table is valid")
 }
 
-pub fn iiwa() -> Chain {
+/// The iiwa's DH rows (standard convention, KUKA's limits).
+pub fn iiwa_rows() -> Vec<DhRow> {
     let deg = PI / 180.0;
     let dims = [
         (0.36, -FRAC_PI_2, 170.0),
@@ -45,10 +46,12 @@ pub fn iiwa() -> Chain {
         (0.0, FRAC_PI_2, 120.0),
         (0.126, 0.0, 175.0),
     ];
-    let rows: Vec<DhRow> = dims
-        .iter()
+    dims.iter()
         .map(|&(d, alpha, lim)| row(d, 0.0, alpha, (-lim * deg, lim * deg)))
-        .collect();
+        .collect()
+}
+
+pub fn iiwa() -> Chain {
     let id = Transform::IDENTITY;
-    chain_from_dh(&rows, Convention::Standard, id, id).expect("the iiwa's table is valid")
+    chain_from_dh(&iiwa_rows(), Convention::Standard, id, id).expect("the iiwa's table is valid")
 }
