@@ -13,6 +13,7 @@ use robokin::Transform;
 
 use crate::calls::target_poses;
 use crate::outputs::new_array;
+use crate::pose::pose_at;
 use crate::single::one_result;
 use crate::{
     array_of, as_f64_array, input_error, internal_error, no_panic, one_pose, packed, poses, PyChain,
@@ -319,8 +320,7 @@ impl PyChain {
         // Per pose: count, off_task, then K slots of q (n values) and exact.
         let stride = 2 + k * (n + 1);
         let buf = packed(py, &c, stride, Solutions::default, |sols, i, data, o| {
-            let m: &[f64; 16] = data[16 * i..16 * i + 16].try_into().expect("16 per pose");
-            solver.solve(&Transform::from_rows(m), opts, sols);
+            solver.solve(&pose_at(data, i), opts, sols);
             o[0] = sols.count as f64;
             o[1] = f64::from(u8::from(sols.off_task));
             for (slot, sol) in o[2..].chunks_mut(n + 1).zip(sols.as_slice()) {

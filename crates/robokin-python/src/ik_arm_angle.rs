@@ -9,10 +9,10 @@ use pyo3::IntoPyObjectExt;
 use robokin::errors::ArmAngleError;
 use robokin::ik::analytic::Options;
 use robokin::ik::redundant::{ArmAngle, ArmAngleSolutions, MAX_ARM_ANGLE_SOLUTIONS, SRS_JOINTS};
-use robokin::Transform;
 
 use crate::errors::cached;
 use crate::ik_free::one;
+use crate::pose::pose_at;
 use crate::{
     array_of, batch, core_error, core_error_in, guarded, index_str, input_error, packed, poses,
     Arr, PyChain,
@@ -101,12 +101,8 @@ impl PyChain {
         }
         let (n, k, opts) = (SRS_JOINTS, MAX_ARM_ANGLE_SOLUTIONS, Options { limits });
         let psi = |i: usize| psis[if psis.len() == 1 { 0 } else { i }];
-        let pose = |data: &[f64], i: usize| {
-            let m: &[f64; 16] = data[16 * i..16 * i + 16].try_into().expect("16 per pose");
-            Transform::from_rows(m)
-        };
         let solve = |sols: &mut ArmAngleSolutions, data: &[f64], i: usize| {
-            srs.solve(&pose(data, i), psi(i), opts, sols)
+            srs.solve(&pose_at(data, i), psi(i), opts, sols)
         };
         if c.leading.is_empty() {
             let mut sols = ArmAngleSolutions::default();

@@ -9,9 +9,9 @@ use pyo3::IntoPyObjectExt;
 use robokin::errors::FreeJointError;
 use robokin::ik::analytic::{Options, MAX_SOLUTIONS};
 use robokin::ik::redundant::{FreeSolution, FreeSolutions, Redundant};
-use robokin::Transform;
 
 use crate::ik_analytic::free_motions;
+use crate::pose::pose_at;
 use crate::{array_of, core_error, guarded, input_error, no_panic, output, packed, poses, PyChain};
 
 /// One pose's solutions as `(q (k, n), exact (k,), free, family, off_task)`, `free` per
@@ -108,14 +108,10 @@ impl PyChain {
         let (n, k, opts) = (solver.n(), MAX_SOLUTIONS, Options { limits });
         let family = solver.family().name();
         let value = |i: usize| values[if values.len() == 1 { 0 } else { i }];
-        let pose = |data: &[f64], i: usize| {
-            let m: &[f64; 16] = data[16 * i..16 * i + 16].try_into().expect("16 per pose");
-            Transform::from_rows(m)
-        };
         if c.leading.is_empty() {
             let mut sols = FreeSolutions::default();
             guarded(py, 1, || {
-                solver.solve(&pose(&c.data, 0), value(0), opts, &mut sols)
+                solver.solve(&pose_at(&c.data, 0), value(0), opts, &mut sols)
             })?
             .map_err(|e| core_error(py, &e))?;
             return one(py, sols.as_slice(), sols.off_task, n, family).map(Bound::into_any);
@@ -129,7 +125,10 @@ impl PyChain {
             stride,
             FreeSolutions::default,
             |sols, i, data, o| {
-                if solver.solve(&pose(data, i), value(i), opts, sols).is_err() {
+                if solver
+                    .solve(&pose_at(data, i), value(i), opts, sols)
+                    .is_err()
+                {
                     o[0] = -1.0;
                     return;
                 }
@@ -145,7 +144,7 @@ impl PyChain {
         if let Some(i) = records().position(|r| r[0] < 0.0) {
             // The error again, for its message.
             let mut sols = FreeSolutions::default();
-            let err = solver.solve(&pose(&c.data, i), value(i), opts, &mut sols);
+            let err = solver.solve(&pose_at(&c.data, i), value(i), opts, &mut sols);
             return Err(err.err().map_or_else(
                 || input_error(py, format!("pose {i}: the free-joint solve failed")),
                 |e| core_error(py, &e),

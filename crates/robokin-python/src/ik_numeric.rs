@@ -16,6 +16,7 @@ use pyo3::types::PyTuple;
 
 use crate::calls::{target_poses, Given};
 use crate::ik_call::{cached_str, one_target, METHOD_NAMES, STATUS_NAMES};
+use crate::pose::pose_at;
 use crate::single::{one_config, one_result};
 use crate::{
     array_of, as_f64_array, configs, core_error, count, input_error, internal_error, no_panic,
@@ -448,9 +449,8 @@ impl PyChain {
         let (q0s, opts) = (q0.as_ref().map(|d| &*d.data), &opts);
         let buf = packed(py, &c, n + INFO, new_solver, |solver, k, t, o| {
             let start = q0s.map(|q| &q[k * n..(k + 1) * n]);
-            let m: &[f64; 16] = t[16 * k..16 * (k + 1)].try_into().expect("16 per pose");
             let r = solver
-                .solve(&Transform::from_rows(m), start, opts, &mut o[..n])
+                .solve(&pose_at(t, k), start, opts, &mut o[..n])
                 .expect("targets and options checked above");
             write_outcome(&r, o);
         })?;

@@ -5,8 +5,17 @@ use numpy::{PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use robokin::spatial::orthonormalized_pose;
+use robokin::Transform;
 
 use crate::{as_f64_array, configs, index_str, input_error, output, pose_error, shape_str, Arr};
+
+/// Pose `k` of row-major 4 × 4 poses packed 16 values each (a batch's checked data).
+pub(crate) fn pose_at(data: &[f64], k: usize) -> Transform {
+    let m: &[f64; 16] = data[16 * k..16 * (k + 1)]
+        .try_into()
+        .expect("16 values a pose");
+    Transform::from_rows(m)
+}
 
 /// `T` of shape `(4, 4)` or `(..., 4, 4)` with each rotation part replaced by the nearest
 /// rotation (the polar factor) and the bottom row set to `[0, 0, 0, 1]`; the bottom row must
