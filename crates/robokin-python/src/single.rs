@@ -118,8 +118,9 @@ pub(crate) fn one_config<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a 
 /// The 16 values (row-major) of one pose given as exactly a C-ordered, aligned numpy array of
 /// shape `(4, 4)` with numpy's float64 descriptor, or a list or tuple of four lists or tuples
 /// of four Python floats and ints (as [`one_values`] reads them; their finiteness is the
-/// caller's check, `pose_from_rows`'s); `None` for anything else, which the general path (`one_pose`, `target_poses`) reads or names. A
-/// float32 array is never read here: its pose is checked at float32's precision there.
+/// caller's check, `pose_from_rows`'s); `None` for anything else, which the general path
+/// (`one_pose`, `target_poses`) reads or names. A float32 array is never read here: its pose
+/// is checked at float32's precision there.
 pub(crate) fn pose_rows(obj: &Bound<'_, PyAny>) -> Option<[f64; 16]> {
     let np = numpy_ptrs(obj.py());
     let mut m = [0.0_f64; 16];
