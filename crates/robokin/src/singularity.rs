@@ -203,7 +203,8 @@ fn with_positive_lead(v: &mut [f64]) {
 /// Analyses configuration `q` on `task`; `tol` overrides the rank tolerance.
 /// # Examples
 ///
-/// A planar 2R arm, links of length 1 along x (the setup lines are hidden): stretched out (`q2 = 0`) it cannot move its tip along the arm.
+/// A planar 2R arm, links of length 1 along x (the setup lines are hidden): stretched out
+/// (`q2 = 0`) it cannot move its tip along the arm.
 ///
 /// ```
 /// # use robokin::{chain_from_dh, Convention, DhRow, JointKind, Transform};

@@ -1,9 +1,9 @@
-//! A fuzz suite (proptest) over every input that reaches the core from outside: DH tables
-//! and hand-built joints (random, NaN, infinite and huge values, zero axes, bad limits),
-//! link inertias and drives, URDF text (random bytes, truncated and mutated valid files,
-//! deep nesting, huge numbers, mimic joints with any leader, multiplier and offset) and target poses for the numeric and analytic inverse
-//! kinematics (non-rigid, NaN). The property is the same everywhere: no panic, and every
-//! constructor answers `Ok` or one of the crate's typed errors; what a valid model then
+//! A fuzz suite (proptest) over every input that reaches the core from outside: DH tables and
+//! hand-built joints (random, NaN, infinite and huge values, zero axes, bad limits), link inertias
+//! and drives, URDF text (random bytes, truncated and mutated valid files, deep nesting, huge
+//! numbers, mimic joints with any leader, multiplier and offset) and target poses for the numeric
+//! and analytic inverse kinematics (non-rigid, NaN). The property is the same everywhere: no panic,
+//! and every constructor answers `Ok` or one of the crate's typed errors; what a valid model then
 //! computes from finite input is finite or reported.
 //!
 //! CI runs a few hundred cases per property (`PROPTEST_CASES=256` in `.ci/run`); locally

@@ -286,8 +286,9 @@ mod tests {
     #[test]
     fn physical_checks() {
         let diag = |a, b, c| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
-        assert!(link(1.0, diag(1.0, 1.0, 2.0)).check().is_ok()); // a thin disc: equality
-                                                                 // Outside the triangle inequality: accepted, with a warning.
+        // A thin disc: equality.
+        assert!(link(1.0, diag(1.0, 1.0, 2.0)).check().is_ok());
+        // Outside the triangle inequality: accepted, with a warning.
         let wild = link(1.0, diag(1.0, 1.0, 5.0));
         assert!(wild.check().is_ok());
         let w = wild.triangle_violation().unwrap();

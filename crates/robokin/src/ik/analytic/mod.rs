@@ -42,13 +42,13 @@
 //! two lines intersect when their distance is at most `1e-9 L`, `L` the largest distance of
 //! an axis point or the tool from the base origin (1 if all are 0).
 //!
-//! Files: this one holds the public types, [`Analytic::solve`] and the collection of
-//! solutions; `classify` reads the geometry and finds the family, `reversed` reads a 6R arm
-//! from its last joint, `planar` solves the Cartesian, planar/SCARA and RRPR families,
-//! `spherical_wrist` the spherical-wrist and 3R-wrist families, `positioning` the
-//! spherical-wrist arms positioned with prismatic joints, `three_parallel` the
-//! three-parallel-axes family, `waist` the 4R and 5R arms with a waist and three parallel axes, `refine` checks (and Newton-refines) a solution against the
-//! pose, and `geometry` has the line and angle helpers they share.
+//! Files: this one holds the public types, [`Analytic::solve`] and the collection of solutions;
+//! `classify` reads the geometry and finds the family, `reversed` reads a 6R arm from its last
+//! joint, `planar` solves the Cartesian, planar/SCARA and RRPR families, `spherical_wrist` the
+//! spherical-wrist and 3R-wrist families, `positioning` the spherical-wrist arms positioned with
+//! prismatic joints, `three_parallel` the three-parallel-axes family, `waist` the 4R and 5R arms
+//! with a waist and three parallel axes, `refine` checks (and Newton-refines) a solution against
+//! the pose, and `geometry` has the line and angle helpers they share.
 
 mod classify;
 mod general;
@@ -424,7 +424,8 @@ impl Analytic {
     ///
     /// # Examples
     ///
-    /// A planar 2R arm, links of length 1 along x (the setup lines are hidden): the tool position of `q = (0.3, 1.2)` has two solutions, elbow up and down.
+    /// A planar 2R arm, links of length 1 along x (the setup lines are hidden): the tool position
+    /// of `q = (0.3, 1.2)` has two solutions, elbow up and down.
     ///
     /// ```
     /// # use robokin::{chain_from_dh, Convention, DhRow, JointKind, Transform};

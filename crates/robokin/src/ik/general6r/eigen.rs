@@ -108,7 +108,8 @@ fn polynomial(e: &[[f64; ARM_TERMS]; 6], delta: f64, prismatic: [bool; 3]) -> [M
     for (r, row) in e.iter().enumerate() {
         let mut rot = *row;
         if !prismatic[0] {
-            // θ_2 = φ + δ: b cos θ_2 + c sin θ_2 = (b cos δ + c sin δ) cos φ + (c cos δ − b sin δ) sin φ.
+            // θ_2 = φ + δ:
+            // b cos θ_2 + c sin θ_2 = (b cos δ + c sin δ) cos φ + (c cos δ − b sin δ) sin φ.
             for t in 0..9 {
                 let (b, c) = (row[9 + t], row[18 + t]);
                 rot[9 + t] = b * cd + c * sd;

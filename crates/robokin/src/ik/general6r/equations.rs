@@ -32,7 +32,8 @@ use nalgebra::{SMatrix, SVector};
 /// The 14 Raghavan–Roth quantities of a point and a direction.
 pub(super) type Rr = [f64; 14];
 
-/// The arm side's terms: `{1, c_2, s_2} ⊗ {1, c_3, s_3} ⊗ {1, c_4, s_4}`, index `9 a_2 + 3 a_3 + a_4`.
+/// The arm side's terms: `{1, c_2, s_2} ⊗ {1, c_3, s_3} ⊗ {1, c_4, s_4}`,
+/// index `9 a_2 + 3 a_3 + a_4`.
 pub(super) const ARM_TERMS: usize = 27;
 
 /// `(cos, sin)` of the evaluation angles `0, π/2, π`, exact.

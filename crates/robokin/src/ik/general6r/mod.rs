@@ -163,9 +163,10 @@ fn well_conditioned<const R: usize, const C: usize>(
     lo > tol * hi
 }
 
-/// Test configurations of [`General6R::new`] (radians, or for a prismatic joint times the
-/// arm's length over π; arbitrary values spread over the turn). Eight, so that a layout that is ill-conditioned for an arm near a special geometry
-/// (within about 1e-6 of a closed-form family) fails on some of them and is left out.
+/// Test configurations of [`General6R::new`] (radians, or for a prismatic joint times the arm's
+/// length over π; arbitrary values spread over the turn). Eight, so that a layout that is
+/// ill-conditioned for an arm near a special geometry (within about 1e-6 of a closed-form family)
+/// fails on some of them and is left out.
 const TEST_Q: [[f64; 6]; 8] = [
     [0.41, -0.33, 0.92, 1.23, -0.61, 0.27],
     [-1.13, 0.71, -0.52, 2.04, 0.83, -2.31],

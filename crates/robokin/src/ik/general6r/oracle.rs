@@ -3,22 +3,23 @@
 //! of distinct converged solutions of a dense multi-start numeric search").
 //!
 //! Nothing of the elimination is used: the pose and the Jacobian are the chain's own
-//! ([`jacobian_into`], base frame, rows `[v; ω]` at the tool origin). From each start `q`
-//! (uniform in each joint's [`Joint::sample_range`](crate::Joint::sample_range), a seeded
-//! stream: the joint limits, for a prismatic joint the box of its slide, which should be
-//! finite, as the Python binding requires), Newton steps solve `J Δq = e` exactly (6 × 6, partial pivoting), `e = (p* − p,
-//! log(R* Rᵀ))`, each step clamped to [`MAX_STEP`] in its largest joint and halved until the
-//! error `max(‖p* − p‖, ‖log(R* Rᵀ)‖)` (metres, radians) decreases. A start that does not
-//! decrease, or is still far from the pose after some steps (outside every basin of
-//! quadratic convergence, see [`ABANDON`]), is abandoned; one at or below the tolerance is a solution.
-//! The distinct solutions (revolute angles wrapped to `(−π, π]`, prismatic coordinates as
-//! they are: Newton steps may leave the start box) are kept.
+//! ([`jacobian_into`], base frame, rows `[v; ω]` at the tool origin). From each start `q` (uniform
+//! in each joint's [`Joint::sample_range`](crate::Joint::sample_range), a seeded stream: the joint
+//! limits, for a prismatic joint the box of its slide, which should be finite, as the Python
+//! binding requires), Newton steps solve `J Δq = e` exactly (6 × 6, partial pivoting),
+//! `e = (p* − p, log(R* Rᵀ))`, each step clamped to [`MAX_STEP`] in its largest joint and halved until the
+//! error `max(‖p* − p‖, ‖log(R* Rᵀ)‖)` (metres, radians) decreases. A start that does not decrease,
+//! or is still far from the pose after some steps (outside every basin of quadratic convergence,
+//! see [`ABANDON`]), is abandoned; one at or below the tolerance is a solution. The distinct
+//! solutions (revolute angles wrapped to `(−π, π]`, prismatic coordinates as they are: Newton steps
+//! may leave the start box) are kept.
 //!
 //! # Examples
 //!
 //! ```
 //! # use robokin::{chain_from_dh, Convention, DhRow, JointKind, Transform};
-//! # let dh = [(0.2, 0.3, 0.7), (0.1, 0.4, 1.1), (-0.1, 0.3, 0.5), (0.3, 0.2, 1.2), (0.1, 0.2, 0.9), (0.1, 0.1, 0.4)];
+//! # let dh = [(0.2, 0.3, 0.7), (0.1, 0.4, 1.1), (-0.1, 0.3, 0.5)];
+//! # let dh = [dh[0], dh[1], dh[2], (0.3, 0.2, 1.2), (0.1, 0.2, 0.9), (0.1, 0.1, 0.4)];
 //! # let rows: Vec<DhRow> = dh.iter().map(|&(d, a, alpha)| DhRow {
 //! #     kind: Some(JointKind::Revolute), theta: 0.0, d, a, alpha, limits: None, name: String::new(),
 //! # }).collect();

@@ -103,11 +103,11 @@ impl Redundant {
         }
     }
 
-    /// Sweeps the free joint outward from `v0` (as the module's text says) and hands every
-    /// exact solution within the limits of the pose `t`, as a whole configuration
-    /// (`n` values), to `visit`, which returns its distance to the caller's preference (and
-    /// keeps the nearest). `turns`: the free joint's value counts modulo whole turns in that distance. True
-    /// when some value gave a solution. `out` is the scratch of the solves.
+    /// Sweeps the free joint outward from `v0` (as the module's text says) and hands every exact
+    /// solution within the limits of the pose `t`, as a whole configuration (`n` values), to
+    /// `visit`, which returns its distance to the caller's preference (and keeps the nearest).
+    /// `turns`: the free joint's value counts modulo whole turns in that distance. True when some
+    /// value gave a solution. `out` is the scratch of the solves.
     ///
     /// # Examples
     ///
