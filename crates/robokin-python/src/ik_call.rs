@@ -66,7 +66,7 @@ pub(crate) fn one_target(obj: &Bound<'_, PyAny>) -> Option<Transform> {
 /// `text` as a Python string made once per `cell` (names returned by every call).
 pub(crate) fn cached_str<'py>(
     py: Python<'py>,
-    cell: &'static PyOnceLock<Py<PyString>>,
+    cell: &PyOnceLock<Py<PyString>>,
     text: &str,
 ) -> Bound<'py, PyString> {
     cell.get_or_init(py, || PyString::new(py, text).unbind())
@@ -86,11 +86,7 @@ impl PyChain {
 
     /// The analytic family's `name` as a Python string, made once.
     pub(crate) fn family_name<'py>(&self, py: Python<'py>, name: &str) -> Bound<'py, PyString> {
-        let family = self
-            .calls
-            .family
-            .get_or_init(py, || PyString::new(py, name).unbind());
-        family.bind(py).clone()
+        cached_str(py, &self.calls.family, name)
     }
 
     /// The generic rank of the Jacobian rows whose `weights` are positive (`generic_rank`),
