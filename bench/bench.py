@@ -15,11 +15,13 @@ See bench/README.md for what each row measures and how to read the table.
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib.metadata
 import json
 import os
 import platform
 import statistics
+import subprocess
 import sys
 import timeit
 from collections.abc import Callable
@@ -62,6 +64,7 @@ class Settings:
     repeats: int
     target: float
     rtb_subset: int
+    stress: int = 0
 
 
 FULL = Settings("full", repeats=7, target=0.2, rtb_subset=2_000)
@@ -345,6 +348,8 @@ def print_environment(env: dict[str, Any], settings: Settings) -> None:
         f"example-robot-data {env['example_robot_data']}, robokin {env['robokin']}"
     )
     print("  ".join(f"{k}={'unset' if v is None else v}" for k, v in env["env"].items()))
+    if settings.stress:
+        print(f"stress: {settings.stress} processes spinning beside this run (--stress)")
     print(
         f"times: median and min of {settings.repeats} interleaved repeats of about "
         f"{settings.target:g} s each; vs robokin = median / robokin's median, (min) = min / "
@@ -586,6 +591,7 @@ def report(
     """Everything printed, as plain data for ``--json``."""
     return {
         "mode": settings.name,
+        "stress": settings.stress,
         "environment": env,
         "checks": checks,
         "groups": [
@@ -622,14 +628,52 @@ def report(
     }
 
 
+# Spins until its parent is gone, so that a killed benchmark leaves no spinner behind.
+_SPIN = "import os, sys\nwhile os.getppid() == int(sys.argv[1]):\n    sum(range(100_000))"
+
+
+# The spinners this process started (``spin``).
+STRESS_PROCS: list[subprocess.Popen[bytes]] = []
+
+
+def spin(count: int) -> None:
+    """Starts ``count`` processes that each keep a core busy until this one exits: a loaded
+    machine on purpose, the same from run to run, for goals that must hold under load. With
+    ``k`` spinners on ``c`` cores each thread gets about ``c / (k + threads)`` of a core, so a
+    batch on two threads keeps less of its lead over a one-thread loop than on a quiet machine.
+    The processes are kept in ``STRESS_PROCS``."""
+    procs = [
+        subprocess.Popen([sys.executable, "-c", _SPIN, str(os.getpid())]) for _ in range(count)
+    ]
+    STRESS_PROCS.extend(procs)
+
+    def stop() -> None:
+        for p in procs:
+            p.kill()
+            p.wait()
+
+    atexit.register(stop)
+
+
 def command_line(doc: str, argv: list[str] | None) -> tuple[argparse.Namespace, Settings]:
-    """The options every benchmark script takes (``--quick``, ``--json FILE``) and the
-    settings they pick; ``doc`` is the script's docstring."""
+    """The options every benchmark script takes (``--quick``, ``--json FILE``, ``--stress N``)
+    and the settings they pick; ``doc`` is the script's docstring. ``--stress N`` starts ``N``
+    spinning processes (:func:`spin`) for the rest of the run."""
     parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="short run: fewer, shorter repeats")
     parser.add_argument("--json", metavar="FILE", type=Path, help="also write the numbers here")
+    parser.add_argument(
+        "--stress",
+        metavar="N",
+        type=int,
+        default=0,
+        help="run beside N processes that each keep a core busy (a loaded machine on purpose)",
+    )
     args = parser.parse_args(argv)
-    return args, QUICK if args.quick else FULL
+    if args.stress < 0:
+        parser.error("--stress takes a count of processes, 0 or more")
+    spin(args.stress)
+    return args, replace(QUICK if args.quick else FULL, stress=args.stress)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -669,7 +713,7 @@ def main(argv: list[str] | None = None) -> int:
     goals = call_goals + batch_goals
     rows = kinematics_rows(groups) + rows
     run(groups, goals, settings)
-    print_goal_table(rows, load_start, os.getloadavg())
+    print_goal_table(rows, load_start, os.getloadavg(), settings.stress)
     if args.json:
         data = report(settings, env, checks, groups, goals)
         data["goal_table"] = [r.as_dict() for r in rows]

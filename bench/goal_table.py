@@ -191,15 +191,21 @@ def kinematics_rows(groups: list[Group]) -> list[GoalRow]:
 
 
 def print_goal_table(
-    rows: list[GoalRow], load_start: tuple[float, ...], load_end: tuple[float, ...]
+    rows: list[GoalRow],
+    load_start: tuple[float, ...],
+    load_end: tuple[float, ...],
+    stress: int = 0,
 ) -> None:
-    """The table: robokin's time / the peer's, min and median, the goal, PASS or MISS."""
+    """The table: robokin's time / the peer's, min and median, the goal, PASS or MISS;
+    ``stress`` the spinning processes the run was made beside (``--stress``)."""
 
     def load(avg: tuple[float, ...]) -> str:
         return " / ".join(f"{x:.2f}" for x in avg)
 
     print("\ngoal table (issue 16): robokin's time / the peer's; PASS when the min ratio holds")
     print(f"  load average (1, 5, 15 min): start {load(load_start)}, end {load(load_end)}")
+    if stress:
+        print(f"  made beside {stress} spinning processes (--stress {stress})")
     width = max(len(r.operation) for r in rows)
     peer_width = max(len(r.goal.references[0].call) for r in rows)
     print(f"  {'operation':<{width}}  {'peer':<{peer_width}}  {'min':>7} {'median':>7}  goal")

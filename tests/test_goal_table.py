@@ -69,3 +69,63 @@ def test_a_batch_row_passes_on_its_min_ratio():
     assert row.ratios() == pytest.approx((1 / 24, 3 / 30))
     assert row.passed()
     assert not goal_table.GoalRow.of("batch", group, peer, 1 / 25, speedup=True).passed()
+
+
+def _gone(pid: int) -> bool:
+    """True once process ``pid`` has exited (a zombie not yet reaped counts as exited)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except FileNotFoundError:
+        return True
+
+
+def _wait_gone(pid: int, seconds: float = 10.0) -> bool:
+    import time
+
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if _gone(pid):
+            return True
+        time.sleep(0.05)
+    return _gone(pid)
+
+
+# The spinners of ``--stress``, started by a benchmark process of their own (so that none is left
+# in the test session): they run while it does, and stop when it exits or is killed.
+_STRESSED = """
+import sys, time
+sys.path.insert(0, {bench!r})
+import bench
+args, settings = bench.command_line("doc", ["--quick", "--stress", "2"])
+print(settings.stress, *[p.pid for p in bench.STRESS_PROCS], flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.oracle("pinocchio", "roboticstoolbox")
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+@pytest.mark.parametrize("how", ["exit", "kill"])
+def test_stress_spinners_run_beside_the_benchmark_and_stop_with_it(how):
+    import os
+    import signal
+    import subprocess
+
+    code = _STRESSED.format(bench=str(BENCH))
+    if how == "exit":
+        code = code.replace("time.sleep(60)", "time.sleep(0.5)")
+    run = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    count, *pids = map(int, run.stdout.readline().split())
+    assert count == 2 and len(pids) == 2
+    assert not any(_gone(p) for p in pids)
+    if how == "kill":
+        os.kill(run.pid, signal.SIGKILL)
+    run.wait(timeout=30)
+    assert all(_wait_gone(p) for p in pids)
+
+
+@pytest.mark.oracle("pinocchio", "roboticstoolbox")
+def test_stress_takes_a_count():
+    bench, _ = _goal_table()
+    with pytest.raises(SystemExit):
+        bench.command_line("doc", ["--stress", "-1"])
