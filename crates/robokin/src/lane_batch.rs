@@ -11,7 +11,11 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::batch::{for_each_group, Rows};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::Avx4;
 use crate::lanes::{F64x4, Real};
+
+mod transpose;
 
 /// Configurations a group.
 pub(crate) const LANES: usize = 4;
@@ -31,49 +35,103 @@ pub(crate) trait LaneKernel: Sync {
     fn run<R: Real>(&self, ws: &mut Self::Ws<R>, x: &[R], out: &mut [R]) -> u32;
 }
 
-/// Lane `l` of `x[j]` from `rows[l · step + j]`.
-#[inline(always)]
-fn gather(x: &mut [F64x4], rows: &[f64], step: usize) {
-    for (j, x) in x.iter_mut().enumerate() {
-        let lane = |l: usize| rows[l * step + j];
-        *x = F64x4([lane(0), lane(1), lane(2), lane(3)]);
-    }
+/// Four lanes a group runs in, with the driver's moves between rows and lanes: [`F64x4`] in
+/// the baseline copy, `Avx4` in the AVX2 copy.
+pub(crate) trait Group: Real {
+    /// Lane `l` of `x[j]` from `rows[l · step + j]`.
+    fn gather(x: &mut [Self], rows: &[f64], step: usize);
+
+    /// Lane `l` of `v[j]` into `out[l · stride + j]`.
+    fn scatter(v: &[Self], out: &mut [f64], stride: usize);
+
+    /// [`Batch::group`] on these lanes, in their copy of the code.
+    fn run_group<K: LaneKernel>(
+        batch: &Batch<'_, K>,
+        k: usize,
+        s: &mut Scratch<K, Self>,
+        out: &mut [f64],
+    ) -> u32;
 }
 
-/// Lane `l` of `v[j]` into `out[l · stride + j]`.
-#[inline(always)]
-fn scatter(v: &[F64x4], out: &mut [f64], stride: usize) {
-    let out = &mut out[..LANES * stride];
-    for (j, v) in v.iter().enumerate() {
-        for (l, x) in v.0.iter().enumerate() {
-            out[l * stride + j] = *x;
+impl Group for F64x4 {
+    #[inline(always)]
+    fn gather(x: &mut [F64x4], rows: &[f64], step: usize) {
+        for (j, x) in x.iter_mut().enumerate() {
+            let lane = |l: usize| rows[l * step + j];
+            *x = F64x4([lane(0), lane(1), lane(2), lane(3)]);
         }
     }
+
+    #[inline(always)]
+    fn scatter(v: &[F64x4], out: &mut [f64], stride: usize) {
+        let out = &mut out[..LANES * stride];
+        for (j, v) in v.iter().enumerate() {
+            for (l, x) in v.0.iter().enumerate() {
+                out[l * stride + j] = *x;
+            }
+        }
+    }
+
+    /// The baseline copy (SSE2), which a processor with AVX2 does not run in a batch.
+    fn run_group<K: LaneKernel>(
+        batch: &Batch<'_, K>,
+        k: usize,
+        s: &mut Scratch<K, F64x4>,
+        out: &mut [f64],
+    ) -> u32 {
+        batch.group(k, s, out)
+    }
 }
 
-/// [`scatter`] with a stride known when compiling.
+#[cfg(target_arch = "x86_64")]
+impl Group for Avx4 {
+    #[inline(always)]
+    fn gather(x: &mut [Avx4], rows: &[f64], step: usize) {
+        transpose::gather(x, rows, step);
+    }
+
+    #[inline(always)]
+    fn scatter(v: &[Avx4], out: &mut [f64], stride: usize) {
+        transpose::scatter(v, out, stride);
+    }
+
+    /// The AVX2 copy.
+    fn run_group<K: LaneKernel>(
+        batch: &Batch<'_, K>,
+        k: usize,
+        s: &mut Scratch<K, Avx4>,
+        out: &mut [f64],
+    ) -> u32 {
+        // SAFETY: a `Scratch` of `Avx4` lanes is made only on a processor with AVX2
+        // (`run_batch`, `check_copies`), the rule of `Avx4`.
+        unsafe { batch.group_avx2(k, s, out) }
+    }
+}
+
+/// [`Group::scatter`] with a stride known when compiling.
 #[inline(always)]
-fn scatter_fixed<const S: usize>(v: &[F64x4], out: &mut [f64]) {
-    scatter(&v[..S], out, S);
+fn scatter_fixed<L: Group, const S: usize>(v: &[L], out: &mut [f64]) {
+    L::scatter(&v[..S], out, S);
 }
 
-/// Per worker: the workspaces, inputs and outputs of a group and of one configuration.
-pub(crate) struct Scratch<K: LaneKernel> {
-    lanes: K::Ws<F64x4>,
+/// Per worker: the workspaces, inputs and outputs of a group in lanes `L` and of one
+/// configuration.
+pub(crate) struct Scratch<K: LaneKernel, L: Group> {
+    lanes: K::Ws<L>,
     one: K::Ws<f64>,
-    x: Vec<F64x4>,
+    x: Vec<L>,
     x1: Vec<f64>,
-    out: Vec<F64x4>,
+    out: Vec<L>,
 }
 
-impl<K: LaneKernel> Scratch<K> {
+impl<K: LaneKernel, L: Group> Scratch<K, L> {
     pub(crate) fn new(kernel: &K, width: usize, stride: usize) -> Self {
         Scratch {
             lanes: kernel.workspace(),
             one: kernel.workspace(),
-            x: vec![F64x4::default(); width],
+            x: vec![L::default(); width],
             x1: vec![0.0; width],
-            out: vec![F64x4::default(); stride],
+            out: vec![L::default(); stride],
         }
     }
 }
@@ -88,7 +146,7 @@ impl<K: LaneKernel> Batch<'_, K> {
     /// Gathers configurations `k..k + LANES` into lanes, runs the kernel, scatters the results
     /// (`stride` per configuration) into `out`. Returns the lanes that failed.
     #[inline(always)]
-    pub(crate) fn group(&self, k: usize, s: &mut Scratch<K>, out: &mut [f64]) -> u32 {
+    pub(crate) fn group<L: Group>(&self, k: usize, s: &mut Scratch<K, L>, out: &mut [f64]) -> u32 {
         let mut at = 0;
         for &(rows, width) in self.ins {
             let (rows, step) = rows.span(k, LANES, width);
@@ -96,9 +154,9 @@ impl<K: LaneKernel> Batch<'_, K> {
             // Packed rows (the usual case) apart: there the bounds checks fold away. (With the
             // widths 6 and 7 unrolled, rnea-lanes and fk-lanes counted 1–2 % more.)
             if step == width {
-                gather(x, rows, width);
+                L::gather(x, rows, width);
             } else {
-                gather(x, rows, step);
+                L::gather(x, rows, step);
             }
             at += width;
         }
@@ -107,39 +165,29 @@ impl<K: LaneKernel> Batch<'_, K> {
         // jacobian-lanes' instructions, −4 % of crba-lanes'. (The pose's 16 too cost fk-lanes
         // 1 % more.)
         match s.out.len() {
-            6 => scatter_fixed::<6>(&s.out, out),
-            7 => scatter_fixed::<7>(&s.out, out),
-            36 => scatter_fixed::<36>(&s.out, out),
-            42 => scatter_fixed::<42>(&s.out, out),
-            49 => scatter_fixed::<49>(&s.out, out),
-            stride => scatter(&s.out, out, stride),
+            6 => scatter_fixed::<L, 6>(&s.out, out),
+            7 => scatter_fixed::<L, 7>(&s.out, out),
+            36 => scatter_fixed::<L, 36>(&s.out, out),
+            42 => scatter_fixed::<L, 42>(&s.out, out),
+            49 => scatter_fixed::<L, 49>(&s.out, out),
+            stride => L::scatter(&s.out, out, stride),
         }
         failed
     }
 
-    /// [`Batch::group`] compiled for AVX2.
+    /// [`Batch::group`] on [`Avx4`] lanes, compiled for AVX2: the kernel, inlined, runs one
+    /// AVX instruction a lane operation.
     ///
     /// # Safety
     /// Only on a processor with AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn group_avx2(&self, k: usize, s: &mut Scratch<K>, out: &mut [f64]) -> u32 {
-        self.group(k, s, out)
-    }
-
-    /// [`Batch::group`] in the best copy for this processor.
-    #[inline(always)]
-    pub(crate) fn group_dispatch(&self, k: usize, s: &mut Scratch<K>, out: &mut [f64]) -> u32 {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, just checked.
-            return unsafe { self.group_avx2(k, s, out) };
-        }
+    unsafe fn group_avx2(&self, k: usize, s: &mut Scratch<K, Avx4>, out: &mut [f64]) -> u32 {
         self.group(k, s, out)
     }
 
     /// Configuration `k` alone into `out`. Returns 1 if it failed.
-    pub(crate) fn one(&self, k: usize, s: &mut Scratch<K>, out: &mut [f64]) -> u32 {
+    pub(crate) fn one<L: Group>(&self, k: usize, s: &mut Scratch<K, L>, out: &mut [f64]) -> u32 {
         let mut at = 0;
         for &(rows, w) in self.ins {
             s.x1[at..at + w].copy_from_slice(rows.row(k, w));
@@ -151,8 +199,23 @@ impl<K: LaneKernel> Batch<'_, K> {
 
 /// Runs `kernel` on every configuration of `out` (`stride` values each; `ins` hold the same
 /// number), in groups of [`LANES`] and in parallel for large batches. Returns the first
-/// configuration for which it failed (its values NaN), if any.
+/// configuration for which it failed (its values NaN), if any. On a processor with AVX2 the
+/// groups run in [`Avx4`] lanes (the AVX2 copy), elsewhere in [`F64x4`] lanes.
 pub(crate) fn run_batch<K: LaneKernel>(
+    kernel: K,
+    ins: &Inputs<'_>,
+    out: &mut [f64],
+    stride: usize,
+) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        return run_in::<K, Avx4>(kernel, ins, out, stride);
+    }
+    run_in::<K, F64x4>(kernel, ins, out, stride)
+}
+
+/// [`run_batch`] in lanes `L`.
+fn run_in<K: LaneKernel, L: Group>(
     kernel: K,
     ins: &Inputs<'_>,
     out: &mut [f64],
@@ -167,10 +230,10 @@ pub(crate) fn run_batch<K: LaneKernel>(
     );
     let batch = Batch { kernel, ins };
     let first_failed = AtomicUsize::new(usize::MAX);
-    let init = || Scratch::new(&batch.kernel, width, stride);
+    let init = || Scratch::<K, L>::new(&batch.kernel, width, stride);
     for_each_group(count, out, stride, LANES, init, |s, k, m, o| {
         let failed = if m == LANES {
-            batch.group_dispatch(k, s, o)
+            L::run_group(&batch, k, s, o)
         } else {
             let tail = o.chunks_mut(stride).enumerate();
             tail.fold(0, |failed, (l, o1)| failed | batch.one(k + l, s, o1) << l)
@@ -190,24 +253,29 @@ pub(crate) fn run_batch<K: LaneKernel>(
     }
 }
 
-/// Checks that the baseline copy of a group, which a processor with AVX2 never runs in a
-/// batch, gives the bits of the AVX2 copy and of one configuration at a time, on the first
-/// four configurations of `ins`.
+/// Checks that the baseline copy of a group ([`F64x4`] lanes), which a processor with AVX2
+/// never runs in a batch, and the AVX2 copy ([`Avx4`] lanes, if the processor has AVX2) give
+/// the bits of one configuration at a time, on the first four configurations of `ins`.
 #[cfg(test)]
 pub(crate) fn check_copies<K: LaneKernel>(kernel: K, ins: &Inputs<'_>, stride: usize) {
     let batch = Batch { kernel, ins };
     let width = ins.iter().map(|i| i.1).sum();
-    let mut s = Scratch::new(&batch.kernel, width, stride);
-    let [mut base, mut best, mut one] = [(); 3].map(|()| vec![f64::NAN; LANES * stride]);
-    assert_eq!(batch.group(0, &mut s, &mut base), 0);
-    assert_eq!(batch.group_dispatch(0, &mut s, &mut best), 0);
+    let mut s = Scratch::<K, F64x4>::new(&batch.kernel, width, stride);
+    let [mut base, mut one] = [(); 2].map(|()| vec![f64::NAN; LANES * stride]);
+    assert_eq!(F64x4::run_group(&batch, 0, &mut s, &mut base), 0);
     for (k, o) in one.chunks_mut(stride).enumerate() {
         assert_eq!(batch.one(k, &mut s, o), 0);
     }
     let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&base), bits(&one), "{stride}");
-    assert_eq!(bits(&best), bits(&one), "{stride}");
     assert!(one.iter().all(|x| x.is_finite()));
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        let mut s = Scratch::<K, Avx4>::new(&batch.kernel, width, stride);
+        let mut best = vec![f64::NAN; LANES * stride];
+        assert_eq!(Avx4::run_group(&batch, 0, &mut s, &mut best), 0);
+        assert_eq!(bits(&best), bits(&one), "{stride}");
+    }
 }
 
 /// A modified-DH RPR chain with all DH values non-zero but one, for the tests of the batches.
@@ -238,23 +306,71 @@ pub(crate) fn three_joint_chain(
 mod tests {
     use super::*;
 
-    /// The unrolled scatters put every lane where the general one does.
-    #[test]
-    fn fixed_scatters_are_the_general_one() {
-        fn check<const S: usize>() {
-            let v: Vec<F64x4> = (0..S)
-                .map(|j| F64x4([0, 1, 2, 3].map(|l| (100 * j + l) as f64)))
+    /// The gather and the scatters (general and unrolled) of lanes `L` move every value
+    /// where their definitions say, for packed, strided and broadcast rows.
+    fn check_moves<L: Group>() {
+        for width in 1..=9 {
+            for step in [width, width + 3, 0] {
+                let rows: Vec<f64> = (0..3 * step + width).map(|i| i as f64 + 0.5).collect();
+                let mut x = vec![L::default(); width];
+                L::gather(&mut x, &rows, step);
+                for (j, x) in x.iter().enumerate() {
+                    for l in 0..LANES {
+                        assert_eq!(x.lane(l), rows[l * step + j], "{width} {step} {j} {l}");
+                    }
+                }
+            }
+            let stride = width + 2;
+            let v: Vec<L> = (0..width)
+                .map(|j| L::splat((100 * j) as f64) + lane_index::<L>())
+                .collect();
+            let mut out = vec![f64::NAN; LANES * stride];
+            L::scatter(&v, &mut out, stride);
+            for l in 0..LANES {
+                for j in 0..stride {
+                    let want = if j < width {
+                        (100 * j + l) as f64
+                    } else {
+                        f64::NAN
+                    };
+                    assert_eq!(out[l * stride + j].to_bits(), want.to_bits(), "{l} {j}");
+                }
+            }
+        }
+        fn fixed<L: Group, const S: usize>() {
+            let v: Vec<L> = (0..S)
+                .map(|j| L::splat((100 * j) as f64) + lane_index::<L>())
                 .collect();
             let (mut fixed, mut general) = (vec![f64::NAN; LANES * S], vec![0.0; LANES * S]);
-            scatter_fixed::<S>(&v, &mut fixed);
-            scatter(&v, &mut general, S);
+            scatter_fixed::<L, S>(&v, &mut fixed);
+            L::scatter(&v, &mut general, S);
             assert_eq!(fixed, general, "stride {S}");
             assert_eq!(general[3 * S + S - 1], (100 * (S - 1) + 3) as f64);
         }
-        check::<6>();
-        check::<7>();
-        check::<36>();
-        check::<42>();
-        check::<49>();
+        fixed::<L, 6>();
+        fixed::<L, 7>();
+        fixed::<L, 36>();
+        fixed::<L, 42>();
+        fixed::<L, 49>();
+    }
+
+    /// `l` in lane `l` (by the gather, checked first).
+    fn lane_index<L: Group>() -> L {
+        let mut x = [L::default()];
+        L::gather(&mut x, &[0.0, 1.0, 2.0, 3.0], 1);
+        x[0]
+    }
+
+    #[test]
+    fn baseline_gather_and_scatters_move_each_lane_to_its_place() {
+        check_moves::<F64x4>();
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_gather_and_scatters_move_each_lane_to_its_place() {
+        if std::is_x86_feature_detected!("avx2") {
+            check_moves::<Avx4>();
+        }
     }
 }

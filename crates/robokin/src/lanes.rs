@@ -1,15 +1,23 @@
-//! Numbers the kernels are written over: `f64`, one configuration, or [`F64x4`], four
-//! configurations side by side in SIMD lanes.
+//! Numbers the kernels are written over: `f64`, one configuration, or four configurations
+//! side by side in SIMD lanes: [`F64x4`] (an array, for the baseline build) or, in the AVX2
+//! copy of the lane driver only, `Avx4` (one AVX register, `lanes/avx4.rs`).
 //!
-//! Every operation of [`F64x4`] is the `f64` operation lane by lane, in the same order, so a
+//! Every operation of the lanes is the `f64` operation lane by lane, in the same order, so a
 //! kernel run on lanes gives each lane exactly (to the bit) what it gives that configuration
-//! alone; LLVM turns the lane-wise loops into vector instructions. Branches that depend on the
+//! alone. LLVM turns [`F64x4`]'s lane-wise loops into vector instructions; `Avx4`'s are
+//! intrinsics, one instruction an operation, which the optimiser keeps whole where it re-bundles
+//! [`F64x4`]'s scalar operations across lanes and components. Branches that depend on the
 //! chain (joint kinds, optional steps) are the same for every lane and stay branches; what
 //! depends on the values (a friction sign, a Cholesky pivot) goes through [`Real::map`] and
 //! [`Real::lane`].
 
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
+
+#[cfg(target_arch = "x86_64")]
+mod avx4;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx4::Avx4;
 
 /// A real number, or several in lanes.
 pub trait Real:
@@ -232,35 +240,107 @@ pub fn splat3x3<R: Real>(m: &[[f64; 3]; 3]) -> [[R; 3]; 3] {
 mod tests {
     use super::*;
 
-    #[test]
-    fn lanes_are_the_scalar_operations() {
-        let a = F64x4([1.5, -2.0, 0.0, 1e300]);
-        let b = F64x4([0.25, 3.0, -0.0, 1e300]);
-        for l in 0..4 {
-            let (x, y) = (a.0[l], b.0[l]);
-            assert_eq!((a + b).0[l], x + y);
-            assert_eq!((a - b).0[l], x - y);
-            assert_eq!((a * b).0[l], x * y);
-            assert_eq!((a / b).0[l].to_bits(), (x / y).to_bits());
-            assert_eq!((-a).0[l].to_bits(), (-x).to_bits());
-            assert_eq!((a * 3.0).0[l], x * 3.0);
-            assert_eq!(a.max(b).0[l], x.max(y));
-            assert_eq!(a.sqrt().0[l].to_bits(), x.sqrt().to_bits());
+    /// Pairs of operands with the cases IEEE operations tell apart: signs of zero, NaN on
+    /// either side, infinities, huge and tiny values.
+    fn operand_pairs() -> [([f64; 4], [f64; 4]); 3] {
+        let nan = f64::NAN;
+        [
+            ([1.5, -2.0, 0.0, 1e300], [0.25, 3.0, -0.0, 1e300]),
+            ([-0.0, nan, 2.0, nan], [0.0, 1.0, nan, nan]),
+            (
+                [f64::INFINITY, 1e-310, -7.0, -0.0],
+                [-1.0, 3.0, f64::NEG_INFINITY, -0.0],
+            ),
+        ]
+    }
+
+    /// Every operation of the lanes `L` is the scalar operation, bit for bit, in each lane.
+    fn check_scalar_operations<L: Real>(make: impl Fn([f64; 4]) -> L) {
+        use std::hint::black_box;
+        let bits = |x: f64| x.to_bits();
+        for (x, y) in operand_pairs() {
+            let (a, b) = (make(x), make(y));
+            for l in 0..4 {
+                // black_box: the scalar side computed at run time, as the kernels do.
+                let (x, y) = (black_box(x[l]), black_box(y[l]));
+                assert_eq!(bits((a + b).lane(l)), bits(x + y));
+                assert_eq!(bits((a - b).lane(l)), bits(x - y));
+                assert_eq!(bits((a * b).lane(l)), bits(x * y));
+                assert_eq!(bits((a / b).lane(l)), bits(x / y));
+                assert_eq!(bits((-a).lane(l)), bits(-x));
+                assert_eq!(bits((a * 3.0).lane(l)), bits(x * 3.0));
+                assert_eq!(bits((a + 0.5).lane(l)), bits(x + 0.5));
+                assert_eq!(bits((a - 0.5).lane(l)), bits(x - 0.5));
+                for (m, u, v) in [(a.max(b), x, y), (b.max(a), y, x)] {
+                    if u == 0.0 && v == 0.0 {
+                        // f64::max leaves the sign of the zero of max(±0, ∓0) unspecified
+                        // (LLVM swaps the operands of its `maxnum` at will).
+                        assert_eq!(m.lane(l), 0.0);
+                    } else {
+                        assert_eq!(bits(m.lane(l)), bits(f64::max(u, v)), "max({u}, {v})");
+                    }
+                }
+                assert_eq!(bits(a.sqrt().lane(l)), bits(x.sqrt()));
+                assert_eq!(bits(a.map(|v| v * v - 1.0).lane(l)), bits(x * x - 1.0));
+                let m = L::map3(a, b, a, |u, v, w| u - v * w);
+                assert_eq!(bits(m.lane(l)), bits(x - y * x));
+                let (mut s, mut d) = (a, a);
+                s += b;
+                d -= b;
+                assert_eq!(
+                    (bits(s.lane(l)), bits(d.lane(l))),
+                    (bits(x + y), bits(x - y))
+                );
+                assert_eq!(bits(L::splat(x).lane(3 - l)), bits(x));
+            }
+        }
+        assert_eq!(L::zero().lane(2).to_bits(), 0);
+    }
+
+    /// The lane `sin_cos` of `L` is the scalar one, in and out of the polynomial's range.
+    fn check_sin_cos<L: Real>(make: impl Fn([f64; 4]) -> L) {
+        for x in [
+            [0.3, -7.0, 1e-9, 3.0e5],
+            [0.3, f64::NAN, 2.0e6, -1.0],
+            [-0.0, 1.5e6, -1.6e6, f64::INFINITY],
+            [1e300, -2.5, 0.785, 12.566],
+        ] {
+            let (s, c) = make(x).sin_cos();
+            for (l, &xl) in x.iter().enumerate() {
+                let (s0, c0) = crate::spatial::sin_cos(xl);
+                assert_eq!(s.lane(l).to_bits(), s0.to_bits(), "sin {xl}");
+                assert_eq!(c.lane(l).to_bits(), c0.to_bits(), "cos {xl}");
+            }
         }
     }
 
     #[test]
+    fn lanes_are_the_scalar_operations() {
+        check_scalar_operations(F64x4);
+    }
+
+    #[test]
     fn lane_sin_cos_is_the_scalar_one_in_and_out_of_range() {
-        for x in [
-            F64x4([0.3, -7.0, 1e-9, 3.0e5]),
-            F64x4([0.3, f64::NAN, 2.0e6, -1.0]),
-        ] {
-            let (s, c) = x.sin_cos();
-            for l in 0..4 {
-                let (s0, c0) = crate::spatial::sin_cos(x.0[l]);
-                assert_eq!(s.0[l].to_bits(), s0.to_bits());
-                assert_eq!(c.0[l].to_bits(), c0.to_bits());
-            }
+        check_sin_cos(F64x4);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx4_lanes_are_the_scalar_operations() {
+        if std::is_x86_feature_detected!("avx2") {
+            check_scalar_operations(Avx4::from_array);
+            let a = Avx4::from_array([1.0, 2.0, 3.0, 4.0]);
+            assert_eq!(a.to_array(), [1.0, 2.0, 3.0, 4.0]);
+            assert_eq!(a, Avx4::from_array([1.0, 2.0, 3.0, 4.0]));
+            assert_ne!(a, Avx4::default());
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx4_sin_cos_is_the_scalar_one_in_and_out_of_range() {
+        if std::is_x86_feature_detected!("avx2") {
+            check_sin_cos(Avx4::from_array);
         }
     }
 }

@@ -291,6 +291,10 @@ mod tests {
         let g = [1.0, 0.0, -9.81];
         let wrench = false;
         check(&dy, &ins, Rnea { gravity: g, wrench }, 3);
+        let w: Vec<f64> = (0..24).map(|i| (i as f64 * 0.31).cos()).collect();
+        let with_wrench = [ins[0], ins[1], ins[2], (w[..].into(), 6)];
+        let wrench = true;
+        check(&dy, &with_wrench, Rnea { gravity: g, wrench }, 3);
         check(&dy, &ins, Crba, 9);
         check(&dy, &ins, Coriolis, 9);
         check(&dy, &ins, Gravity(g), 3);

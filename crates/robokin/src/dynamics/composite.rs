@@ -120,16 +120,28 @@ impl<R: Real> Step<R> for Transform<R> {
     #[inline(always)]
     fn rotate_sym(&self, m: &Sym3<R>) -> Sym3<R> {
         // R S, then its product with Rᵀ (symmetric: six entries).
-        let r = &self.r;
-        let rs = |a: usize, y: usize| {
-            r[a][0] * m[at(0, y)] + r[a][1] * m[at(1, y)] + r[a][2] * m[at(2, y)]
-        };
-        let e = |a: usize, b: usize| {
-            let row = [rs(a, 0), rs(a, 1), rs(a, 2)];
-            row[0] * r[b][0] + row[1] * r[b][1] + row[2] * r[b][2]
-        };
+        let e = |a: usize, b: usize| rotated_sym_entry(&self.r, m, a, b);
         [e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2)]
     }
+}
+
+/// Entry `(a, b)` of `R S Rᵀ`: row `a` of `R S`, times row `b` of `R`. A function, not a
+/// closure, so that it is always inlined: out of line, the AVX2 copy's lane operations in it
+/// would be calls (`crate::lanes::Avx4`).
+#[inline(always)]
+fn rotated_sym_entry<R: Real>(r: &[[R; 3]; 3], m: &Sym3<R>, a: usize, b: usize) -> R {
+    let row = [
+        product_entry(r, m, a, 0),
+        product_entry(r, m, a, 1),
+        product_entry(r, m, a, 2),
+    ];
+    row[0] * r[b][0] + row[1] * r[b][1] + row[2] * r[b][2]
+}
+
+/// Entry `(a, y)` of `R S`.
+#[inline(always)]
+fn product_entry<R: Real>(r: &[[R; 3]; 3], m: &Sym3<R>, a: usize, y: usize) -> R {
+    r[a][0] * m[at(0, y)] + r[a][1] * m[at(1, y)] + r[a][2] * m[at(2, y)]
 }
 
 /// `body(x)` with `x` the variant of `step` (a [`JointToParent`]) as a [`Step`].

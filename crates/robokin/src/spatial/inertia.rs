@@ -22,6 +22,27 @@ pub(crate) fn mat3_apply_t<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
     [col(0), col(1), col(2)]
 }
 
+/// `(A Bᵀ)_xy`, row `x` of `A` times row `y` of `B`. A function, not a closure, so that it is
+/// always inlined: out of line, the AVX2 copy's lane operations in it would be calls
+/// (`crate::lanes::Avx4`).
+#[inline(always)]
+fn rotated_entry<R: Real>(a: &Mat3<R>, b: &Mat3<R>, x: usize, y: usize) -> R {
+    a[x][0] * b[y][0] + a[x][1] * b[y][1] + a[x][2] * b[y][2]
+}
+
+/// `(R I_c Rᵀ)_xy − m c_x c_y`, from `ri = R I_c`.
+#[inline(always)]
+fn about_origin_entry<R: Real>(
+    ri: &Mat3<R>,
+    r: &Mat3<R>,
+    c: Vec3<R>,
+    m: f64,
+    x: usize,
+    y: usize,
+) -> R {
+    rotated_entry(ri, r, x, y) - c[x] * m * c[y]
+}
+
 /// A spatial inertia about the base origin: mass `m`, first moment `h = m c`, rotational
 /// inertia `i` about the origin. Times a motion it gives the momentum
 /// `(i ω + h × v, m v − h × ω)`.
@@ -46,9 +67,7 @@ impl<R: Real> Inertia<R> {
                 *v = rx[0] * ic[0][y] + rx[1] * ic[1][y] + rx[2] * ic[2][y];
             }
         }
-        let e = |x: usize, y: usize| {
-            ri[x][0] * r[y][0] + ri[x][1] * r[y][1] + ri[x][2] * r[y][2] - c[x] * m * c[y]
-        };
+        let e = |x: usize, y: usize| about_origin_entry(&ri, r, c, m, x, y);
         let cc = dot(c, c) * m;
         let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
         Inertia {

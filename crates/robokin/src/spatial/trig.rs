@@ -1,5 +1,7 @@
 //! Sine and cosine together, faster than the library's pair and as accurate.
 
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::Avx4;
 use crate::lanes::{F64x4, Real};
 
 /// `(sin x, cos x)`, within an ulp or so of the library functions and about three times as fast
@@ -13,11 +15,14 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     sin_cos_reduced(x, &SinCosConsts::F64)
 }
 
-/// Whether [`sin_cos_reduced`] serves `x` (not NaN, not ±inf, `|x| < 1.6e6`).
+/// Whether [`sin_cos_reduced`] serves `x` (not NaN, not ±inf, `|x| <` [`SIN_COS_LIMIT`]).
 #[inline(always)]
 pub(crate) fn sin_cos_in_range(x: f64) -> bool {
-    x.abs() < 1.6e6
+    x.abs() < SIN_COS_LIMIT
 }
+
+/// The bound of [`sin_cos_in_range`].
+pub(crate) const SIN_COS_LIMIT: f64 = 1.6e6;
 
 // π/2 as a 33-bit head (k · head is exact for |k| < 2^20) plus a tail.
 const PIO2_HI: f64 = 1.570_796_326_734_125_6e0;
@@ -74,35 +79,51 @@ impl SinCosConsts<f64> {
     };
 }
 
-/// `x` in four lanes, at compile time.
-const fn x4(x: f64) -> F64x4 {
-    F64x4([x; 4])
-}
-
-/// `x4` of each of six.
-const fn x4s(c: [f64; 6]) -> [F64x4; 6] {
-    [x4(c[0]), x4(c[1]), x4(c[2]), x4(c[3]), x4(c[4]), x4(c[5])]
+/// [`SinCosConsts::F64`] with each value `x` as `$x4([x; 4])`, at compile time.
+macro_rules! four_lanes {
+    ($x4:expr) => {{
+        let c = SinCosConsts::F64;
+        SinCosConsts {
+            two_over_pi: $x4([c.two_over_pi; 4]),
+            shifter: $x4([c.shifter; 4]),
+            pio2: [$x4([c.pio2[0]; 4]), $x4([c.pio2[1]; 4])],
+            sin: four_lanes!(@six $x4, c.sin),
+            cos: four_lanes!(@six $x4, c.cos),
+            one: $x4([c.one; 4]),
+            half: $x4([c.half; 4]),
+        }
+    }};
+    (@six $x4:expr, $k:expr) => {
+        [
+            $x4([$k[0]; 4]),
+            $x4([$k[1]; 4]),
+            $x4([$k[2]; 4]),
+            $x4([$k[3]; 4]),
+            $x4([$k[4]; 4]),
+            $x4([$k[5]; 4]),
+        ]
+    };
 }
 
 /// [`SinCosConsts`] in four lanes.
-static LANE_CONSTS: SinCosConsts<F64x4> = {
-    let c = SinCosConsts::F64;
-    SinCosConsts {
-        two_over_pi: x4(c.two_over_pi),
-        shifter: x4(c.shifter),
-        pio2: [x4(c.pio2[0]), x4(c.pio2[1])],
-        sin: x4s(c.sin),
-        cos: x4s(c.cos),
-        one: x4(c.one),
-        half: x4(c.half),
-    }
-};
+static LANE_CONSTS: SinCosConsts<F64x4> = four_lanes!(F64x4);
 
 /// The four-lane table, behind a pointer the optimiser does not look through, so that it
 /// loads each entry where it is used instead of building the constant in a register.
 #[inline(always)]
 pub(crate) fn sin_cos_lane_consts() -> &'static SinCosConsts<F64x4> {
     std::hint::black_box(&LANE_CONSTS)
+}
+
+/// [`SinCosConsts`] in [`Avx4`] lanes (only for the AVX2 copy, see [`Avx4`]).
+#[cfg(target_arch = "x86_64")]
+static AVX4_CONSTS: SinCosConsts<Avx4> = four_lanes!(Avx4::from_array);
+
+/// [`sin_cos_lane_consts`] for [`Avx4`]: each entry a memory operand of its operation.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn sin_cos_avx4_consts() -> &'static SinCosConsts<Avx4> {
+    std::hint::black_box(&AVX4_CONSTS)
 }
 
 /// The body of [`sin_cos`] for arguments in range, lane by lane for [`Real`] lanes, with the
