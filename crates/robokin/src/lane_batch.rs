@@ -85,9 +85,15 @@ impl Group for F64x4 {
 
 #[cfg(target_arch = "x86_64")]
 impl Group for Avx4 {
+    /// (The widths of six- and seven-joint arms unrolled: rnea-lanes −24 instructions a
+    /// configuration, fk-lanes −7.)
     #[inline(always)]
     fn gather(x: &mut [Avx4], rows: &[f64], step: usize) {
-        transpose::gather(x, rows, step);
+        match x.len() {
+            6 => transpose::gather(&mut x[..6], rows, step),
+            7 => transpose::gather(&mut x[..7], rows, step),
+            _ => transpose::gather(x, rows, step),
+        }
     }
 
     #[inline(always)]
@@ -151,8 +157,9 @@ impl<K: LaneKernel> Batch<'_, K> {
         for &(rows, width) in self.ins {
             let (rows, step) = rows.span(k, LANES, width);
             let x = &mut s.x[at..at + width];
-            // Packed rows (the usual case) apart: there the bounds checks fold away. (With the
-            // widths 6 and 7 unrolled, rnea-lanes and fk-lanes counted 1–2 % more.)
+            // Packed rows (the usual case) apart: there the bounds checks fold away. (In the
+            // baseline copy the widths 6 and 7 unrolled counted 1–2 % more on rnea-lanes and
+            // fk-lanes; the AVX2 copy's gather unrolls them.)
             if step == width {
                 L::gather(x, rows, width);
             } else {

@@ -12,14 +12,6 @@ use std::arch::x86_64::{
 use super::LANES;
 use crate::lanes::Avx4;
 
-/// `rows[at]` and `rows[at + 1]`.
-#[inline(always)]
-fn load2(rows: &[f64], at: usize) -> __m128d {
-    let pair = &rows[at..at + 2];
-    // SAFETY: the two values read are `pair`'s; the processor has AVX2 (the rule of Avx4).
-    unsafe { _mm_loadu_pd(pair.as_ptr()) }
-}
-
 /// `v` into `out[at]` and `out[at + 1]`.
 #[inline(always)]
 fn store2(out: &mut [f64], at: usize, v: __m128d) {
@@ -38,14 +30,20 @@ fn join(lo: __m128d, hi: __m128d) -> __m256d {
 /// Lane `l` of `x[j]` from `rows[l · step + j]`.
 #[inline(always)]
 pub(super) fn gather(x: &mut [Avx4], rows: &[f64], step: usize) {
-    // The odd last value's index (if there is one).
-    let j = x.len().saturating_sub(1);
+    let width = x.len();
+    // One bounds check for all the loads (each pair `j, j + 1 < width` of a row `l ≤ 3`).
+    let rows = &rows[..(LANES - 1) * step + width];
+    let pair = |l: usize, j: usize| {
+        debug_assert!(l * step + j + 2 <= rows.len());
+        // SAFETY: `l ≤ 3` and `j + 2 ≤ width`, so the two values read are within `rows`
+        // (just cut to `3 · step + width`); the processor has AVX2 (the rule of Avx4).
+        unsafe { _mm_loadu_pd(rows.as_ptr().add(l * step + j)) }
+    };
     let mut pairs = x.chunks_exact_mut(2);
     for (p, x) in (&mut pairs).enumerate() {
         let j = 2 * p;
-        let [r0, r1, r2, r3] = [0, 1, 2, 3].map(|l| load2(rows, l * step + j));
         // [r0 j, r0 j+1, r2 j, r2 j+1] and the same of rows 1 and 3, interleaved.
-        let (even, odd) = (join(r0, r2), join(r1, r3));
+        let (even, odd) = (join(pair(0, j), pair(2, j)), join(pair(1, j), pair(3, j)));
         // SAFETY: the processor has AVX2 (the rule of Avx4).
         unsafe {
             x[0] = Avx4(_mm256_unpacklo_pd(even, odd));
@@ -53,6 +51,7 @@ pub(super) fn gather(x: &mut [Avx4], rows: &[f64], step: usize) {
         }
     }
     if let [last] = pairs.into_remainder() {
+        let j = width - 1;
         *last = Avx4::from_array([0, 1, 2, 3].map(|l| rows[l * step + j]));
     }
 }
