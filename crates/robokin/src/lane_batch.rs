@@ -15,6 +15,7 @@ use crate::batch::{for_each_group, Rows};
 use crate::lanes::Avx4;
 use crate::lanes::{F64x4, Real};
 
+#[cfg(target_arch = "x86_64")]
 mod transpose;
 
 /// Configurations a group.
