@@ -1,12 +1,14 @@
-//! The lane driver of the batches: each group of four configurations is gathered into
-//! [`F64x4`] lanes, run through the same generic kernel as one configuration, and scattered
-//! back; a last group of fewer runs one by one. The lanes give each configuration exactly what
-//! the one-configuration kernel gives it. Used by the kinematics batches
-//! ([`crate::kinematics`]) and the dynamics batches ([`crate::dynamics`]).
+//! The lane driver of the batches: each group of four configurations is gathered into lanes,
+//! run through the same generic kernel as one configuration, and scattered back; a last group
+//! of fewer runs one by one. The lanes give each configuration exactly what the
+//! one-configuration kernel gives it. Used by the kinematics batches ([`crate::kinematics`])
+//! and the dynamics batches ([`crate::dynamics`]).
 //!
-//! On x86-64 processors with AVX2 (checked at run time) the group runs in a copy compiled for
-//! AVX2, whose 256-bit registers hold all four lanes; elsewhere in baseline SSE2, two lanes a
-//! register. Neither fuses multiplies and adds, so both give the same bits.
+//! On x86-64 processors with AVX2 (checked once per batch) the groups run in `Avx4` lanes, in
+//! a copy compiled for AVX2: one 256-bit register a lane value, one instruction a lane
+//! operation, the moves between rows and lanes by interleaves (`lane_batch/transpose.rs`).
+//! Elsewhere they run in [`F64x4`] lanes in baseline SSE2, two lanes a register. Neither
+//! fuses multiplies and adds, so both give the same bits.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
