@@ -7,8 +7,8 @@
 
 use super::Force;
 use crate::lanes::{splat, Real};
-use crate::model::{Body, JointKind, JointToParent};
-use crate::spatial::{add, cross, dot, scale, Transform, Vec3};
+use crate::model::{Body, DhFrame, JointKind, JointToParent};
+use crate::spatial::{add, cross, dot, scale, with_turn, Transform, Turn, Vec3};
 
 /// A symmetric 3 × 3 matrix by its upper triangle `(xx, xy, xz, yy, yz, zz)`.
 type Sym3<R> = [R; 6];
@@ -26,48 +26,39 @@ const fn at(a: usize, b: usize) -> usize {
     }
 }
 
-/// `G S Gᵀ` for `G` the rotation by `(c, s)` in the plane of axes `(a, b)`
-/// (`a' = c a − s b`, `b' = s a + c b`, the third axis `k` fixed).
+/// `G S Gᵀ` for `G` the turn `g` in the plane of axes `(a, b)`
+/// (`(a', b') = g.turn(a, b)`, the third axis `k` fixed).
 #[inline(always)]
-fn rotate_in_plane<R: Real>(m: &Sym3<R>, (a, b, k): (usize, usize, usize), c: R, s: R) -> Sym3<R> {
+fn rotate_in_plane<R: Real>(
+    m: &Sym3<R>,
+    (a, b, k): (usize, usize, usize),
+    g: impl Turn<R>,
+) -> Sym3<R> {
     let (aa, ab, bb) = (m[at(a, a)], m[at(a, b)], m[at(b, b)]);
-    let (ak, bk) = (m[at(a, k)], m[at(b, k)]);
     // The rows of G S in the plane, then their products with G's rows.
-    let (u0, u1) = (c * aa - s * ab, c * ab - s * bb);
-    let (w0, w1) = (s * aa + c * ab, s * ab + c * bb);
+    let (u0, w0) = g.turn(aa, ab);
+    let (u1, w1) = g.turn(ab, bb);
     let mut out = *m;
-    out[at(a, a)] = c * u0 - s * u1;
-    out[at(a, b)] = s * u0 + c * u1;
-    out[at(b, b)] = s * w0 + c * w1;
-    out[at(a, k)] = c * ak - s * bk;
-    out[at(b, k)] = s * ak + c * bk;
+    (out[at(a, a)], out[at(a, b)]) = g.turn(u0, u1);
+    out[at(b, b)] = g.turn(w0, w1).1;
+    (out[at(a, k)], out[at(b, k)]) = g.turn(m[at(a, k)], m[at(b, k)]);
     out
 }
 
 /// A joint's frame in its parent's, `(R, p)`, as one variant of [`JointToParent`]: the
-/// operations below match the variant once, then run straight-line code of that variant
-/// (matching per access let the vectoriser select between the variants' fields, lane by
-/// lane, through scalar loads).
+/// operations below match the variant once (`on_step!`), then run straight-line code of that
+/// variant (matching per access let the vectoriser select between the variants' fields, lane
+/// by lane, through scalar loads). `Rᵀ v` is each type's own `rotate_inv`.
 trait Step<R: Real> {
     fn origin(&self) -> Vec3<R>;
     /// `R v`.
     fn rotate(&self, v: Vec3<R>) -> Vec3<R>;
-    /// `Rᵀ v`.
-    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R>;
     /// `R S Rᵀ`.
     fn rotate_sym(&self, m: &Sym3<R>) -> Sym3<R>;
 }
 
-/// The DH variant: `R = Rx(α) Rz(θ)`.
-struct Dh<R> {
-    c: R,
-    s: R,
-    ca: R,
-    sa: R,
-    p: Vec3<R>,
-}
-
-impl<R: Real> Step<R> for Dh<R> {
+/// The DH variant: `R = Rx(α) Rz(θ)`, α's turn `T` exact for α ∈ {0, ±π/2, π}.
+impl<R: Real, T: Turn<R>> Step<R> for DhFrame<R, T> {
     #[inline(always)]
     fn origin(&self) -> Vec3<R> {
         self.p
@@ -75,29 +66,14 @@ impl<R: Real> Step<R> for Dh<R> {
 
     #[inline(always)]
     fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
-        let (x, y) = (self.c * v[0] - self.s * v[1], self.s * v[0] + self.c * v[1]);
-        [
-            x,
-            y * self.ca - v[2] * self.sa,
-            y * self.sa + v[2] * self.ca,
-        ]
-    }
-
-    #[inline(always)]
-    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
-        // Rx(α) undone, then Rz(θ) (the order of `JointToParent::rotate_inv`, so the same bits).
-        let (y, z) = (
-            v[1] * self.ca + v[2] * self.sa,
-            v[2] * self.ca - v[1] * self.sa,
-        );
-        [self.c * v[0] + self.s * y, self.c * y - self.s * v[0], z]
+        DhFrame::rotate(self, v)
     }
 
     #[inline(always)]
     fn rotate_sym(&self, m: &Sym3<R>) -> Sym3<R> {
         // About z first, then about x.
-        let z = rotate_in_plane(m, (0, 1, 2), self.c, self.s);
-        rotate_in_plane(&z, (1, 2, 0), self.ca, self.sa)
+        let z = rotate_in_plane(m, (0, 1, 2), self.theta());
+        rotate_in_plane(&z, (1, 2, 0), self.alpha)
     }
 }
 
@@ -110,11 +86,6 @@ impl<R: Real> Step<R> for Transform<R> {
     #[inline(always)]
     fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
         Transform::rotate(self, v)
-    }
-
-    #[inline(always)]
-    fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
-        Transform::rotate_inv(self, v)
     }
 
     #[inline(always)]
@@ -132,20 +103,20 @@ impl<R: Real> Step<R> for Transform<R> {
     }
 }
 
-/// `body(x)` with `x` the variant of `step` (a [`JointToParent`]) as a [`Step`].
+/// `body(x)` with `x` the variant of `step` (a [`JointToParent`]) as a [`Step`] (for a DH
+/// step, a [`DhFrame`] of α's own turn type).
 macro_rules! on_step {
     ($step:expr, |$x:ident| $body:expr) => {
         match $step {
-            JointToParent::Dh { c, s, ca, sa, p } => {
-                let $x = &Dh {
+            JointToParent::Dh { c, s, alpha, p } => with_turn!(*alpha, |alpha| {
+                let $x = &DhFrame {
                     c: *c,
                     s: *s,
-                    ca: Real::splat(*ca),
-                    sa: Real::splat(*sa),
+                    alpha,
                     p: *p,
                 };
                 $body
-            }
+            }),
             JointToParent::General(t) => {
                 let $x = t;
                 $body
@@ -269,7 +240,7 @@ pub(super) fn motions_to_child<R: Real>(
 #[inline(always)]
 pub(super) fn variant_copy<R: Real>(x: &JointToParent<R>) -> JointToParent<R> {
     match *x {
-        JointToParent::Dh { c, s, ca, sa, p } => JointToParent::Dh { c, s, ca, sa, p },
+        JointToParent::Dh { c, s, alpha, p } => JointToParent::Dh { c, s, alpha, p },
         JointToParent::General(t) => JointToParent::General(t),
     }
 }

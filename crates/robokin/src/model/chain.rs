@@ -1,7 +1,8 @@
 use super::inertial::{about_point, rotate_inertia, Body, LinkInertia};
+use super::JointToParent;
 use super::ModelError;
-use crate::lanes::Real;
-use crate::spatial::{Transform, Vec3, RIGID_TOL};
+use crate::lanes::{splat, Real};
+use crate::spatial::{with_turn, CosSin, FixedTurn, Transform, Turn, Vec3, RIGID_TOL};
 
 /// How a joint moves along its local z axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,15 +133,23 @@ pub fn check_limits(lower: f64, upper: f64) -> Result<(), ModelError> {
 }
 
 /// A fixed step between two joints. Most steps of DH arms are `Tx(a) Rx(α) Tz(d)`, which a
-/// frame can be moved by with 40 % fewer operations than by a general transform.
+/// frame can be moved by with 40 % fewer operations than by a general transform, and most of
+/// those have α ∈ {0, ±π/2} (to rounding), where `Rx(α)` only permutes two axes with a sign.
 #[derive(Clone, Debug, PartialEq)]
 enum Step {
-    Dh { a: f64, ca: f64, sa: f64, d: f64 },
+    /// `Tx(a) Rx(α) Tz(d)`; `p = (a, −sin α · d, cos α · d)`, the step's origin.
+    Dh {
+        a: f64,
+        alpha: FixedTurn,
+        d: f64,
+        p: Vec3,
+    },
     General(Transform),
 }
 
 impl Step {
-    /// Recognises `Tx(a) Rx(α) Tz(d)` (to rounding); anything else stays general.
+    /// Recognises `Tx(a) Rx(α) Tz(d)` (to rounding), α ∈ {0, ±π/2, π} exactly
+    /// ([`FixedTurn::of`], to the same rounding); anything else stays general.
     fn new(t: Transform) -> Step {
         let r = &t.r;
         let tiny = 4.0 * f64::EPSILON;
@@ -151,7 +160,8 @@ impl Step {
         if !rot_x {
             return Step::General(t);
         }
-        let (ca, sa) = (r[1][1], r[2][1]);
+        let alpha = FixedTurn::of(r[1][1], r[2][1], tiny);
+        let (ca, sa) = alpha.cos_sin();
         // Tx(a) Rx(α) Tz(d) has p = (a, −sin α · d, cos α · d).
         let d = -sa * t.p[1] + ca * t.p[2];
         let scale = 1.0 + t.p.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -162,9 +172,9 @@ impl Step {
         if fits {
             Step::Dh {
                 a: t.p[0],
-                ca,
-                sa,
+                alpha,
                 d,
+                p: [t.p[0], -sa * d, ca * d],
             }
         } else {
             Step::General(t)
@@ -404,13 +414,27 @@ impl Chain {
         q: R,
     ) -> Transform<R> {
         let j = &self.joints[i];
-        let at = match &self.steps[i] {
-            Step::Dh { a, ca, sa, d } => parent_to_base.then_dh(*a, *ca, *sa, *d),
-            Step::General(t) => parent_to_base.compose(&Transform::splat(t)),
-        };
-        match j.kind {
-            JointKind::Revolute => at.then_rot_z(q + j.offset),
-            JointKind::Prismatic => at.then_trans_z(q + j.offset),
+        let x = q + j.offset;
+        let t = parent_to_base;
+        // The joint's motion inside each α's branch: what leaves a branch is computed there,
+        // so the branches do not end in register moves to meet (as the permuted columns of a
+        // bare DH step did).
+        match (&self.steps[i], j.kind) {
+            (&Step::Dh { a, alpha, d, .. }, JointKind::Revolute) => {
+                let (s, c) = Real::sin_cos(x);
+                with_turn!(alpha, |turn| t
+                    .then_dh(a, turn, d)
+                    .then_turn_z(CosSin { c, s }))
+            }
+            (&Step::Dh { a, alpha, d, .. }, JointKind::Prismatic) => {
+                with_turn!(alpha, |turn| t.then_dh(a, turn, d).then_trans_z(x))
+            }
+            (Step::General(g), JointKind::Revolute) => {
+                t.compose(&Transform::splat(g)).then_rot_z(x)
+            }
+            (Step::General(g), JointKind::Prismatic) => {
+                t.compose(&Transform::splat(g)).then_trans_z(x)
+            }
         }
     }
 
@@ -423,24 +447,22 @@ impl Chain {
         let j = &self.joints[i];
         let x = q + j.offset;
         match (&self.steps[i], j.kind) {
-            (Step::Dh { a, ca, sa, d }, JointKind::Revolute) => {
+            (&Step::Dh { alpha, p, .. }, JointKind::Revolute) => {
                 let (s, c) = Real::sin_cos(x);
                 JointToParent::Dh {
                     c,
                     s,
-                    ca: *ca,
-                    sa: *sa,
-                    p: [R::splat(*a), R::splat(-sa * d), R::splat(ca * d)],
+                    alpha,
+                    p: splat(p),
                 }
             }
-            (Step::Dh { a, ca, sa, d }, JointKind::Prismatic) => {
-                let dx = x + *d;
+            (&Step::Dh { a, alpha, d, .. }, JointKind::Prismatic) => {
+                let (py, pz) = with_turn!(alpha, |turn| turn.turn_w(x + d));
                 JointToParent::Dh {
                     c: R::splat(1.0),
                     s: R::zero(),
-                    ca: *ca,
-                    sa: *sa,
-                    p: [R::splat(*a), dx * -sa, dx * *ca],
+                    alpha,
+                    p: [R::splat(a), py, pz],
                 }
             }
             (Step::General(t), JointKind::Revolute) => {
@@ -495,60 +517,116 @@ impl Chain {
     }
 }
 
-/// A joint's moving frame in its parent's (see [`Chain::joint_to_parent`]): after a DH step
-/// `Tx(a) Rx(α) Tz(d)` the rotation is `Rx(α) Rz(θ)`, which turns a vector in 12 operations
-/// instead of a general product's 15.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum JointToParent<R = f64> {
-    /// `R = Rx(α) Rz(θ)` with `c, s = cos θ, sin θ`, `ca, sa = cos α, sin α` (the chain's, the
-    /// same in every lane); origin `p`.
-    Dh {
-        c: R,
-        s: R,
-        ca: f64,
-        sa: f64,
-        p: Vec3<R>,
-    },
-    General(Transform<R>),
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{sub, FixedTurn};
+    use std::f64::consts::{FRAC_PI_2, PI};
 
-impl<R: Real> Default for JointToParent<R> {
-    fn default() -> Self {
-        JointToParent::General(Transform::splat(&Transform::IDENTITY))
-    }
-}
-
-impl<R: Real> JointToParent<R> {
-    /// The frame's origin in the parent's coordinates.
-    #[inline(always)]
-    pub fn p(&self) -> Vec3<R> {
-        match self {
-            JointToParent::Dh { p, .. } => *p,
-            JointToParent::General(t) => t.p,
+    /// A joint placed by `Tx(a) Rx(α) Tz(d)`, its link frame the identity.
+    fn dh_joint(kind: JointKind, a: f64, alpha: f64, d: f64) -> Joint {
+        let placement = Transform::translation([a, 0.0, 0.0])
+            .compose(&Transform::rot_x(alpha))
+            .compose(&Transform::translation([0.0, 0.0, d]));
+        Joint {
+            kind,
+            placement,
+            link: Transform::IDENTITY,
+            offset: 0.1,
+            limits: None,
+            name: String::new(),
         }
     }
 
-    /// `R v`: a vector of this frame in the parent's coordinates.
-    #[inline(always)]
-    pub fn rotate(&self, v: Vec3<R>) -> Vec3<R> {
-        match *self {
-            JointToParent::Dh { c, s, ca, sa, .. } => {
-                let (x, y) = (c * v[0] - s * v[1], s * v[0] + c * v[1]);
-                [x, y * ca - v[2] * sa, y * sa + v[2] * ca]
+    fn chain_of(joints: Vec<Joint>) -> Chain {
+        let base = Transform::rot_z(0.3).compose(&Transform::translation([0.1, -0.2, 0.3]));
+        Chain::new(base, joints, Transform::translation([0.0, 0.0, 0.1])).unwrap()
+    }
+
+    #[test]
+    fn quarter_turns_are_recognised_to_rounding_only() {
+        let alphas = [FRAC_PI_2, 0.0, -FRAC_PI_2, PI, 0.3, FRAC_PI_2 + 1e-9];
+        let joints = alphas
+            .iter()
+            .map(|&al| dh_joint(JointKind::Revolute, 0.4, al, 0.2))
+            .collect();
+        let chain = chain_of(joints);
+        let kinds: Vec<FixedTurn> = chain
+            .steps
+            .iter()
+            .map(|s| match s {
+                Step::Dh { alpha, .. } => *alpha,
+                Step::General(_) => panic!("every step is a DH step"),
+            })
+            .collect();
+        assert_eq!(
+            &kinds[..4],
+            &[
+                FixedTurn::Quarter,
+                FixedTurn::Zero,
+                FixedTurn::QuarterBack,
+                FixedTurn::Half
+            ]
+        );
+        // Other angles keep the cosine and sine as computed (today's bits).
+        for (k, al) in kinds[4..].iter().zip(&alphas[4..]) {
+            let r = Transform::rot_x(*al).r;
+            assert_eq!(
+                *k,
+                FixedTurn::Other {
+                    c: r[1][1],
+                    s: r[2][1]
+                }
+            );
+        }
+        // The exact turn recovers the table's d exactly, and the origin is (a, −d, 0).
+        match &chain.steps[0] {
+            Step::Dh { a, d, p, .. } => {
+                assert_eq!((*a, *d), (0.4, 0.2));
+                assert_eq!(*p, [0.4, -0.2, 0.0]);
             }
-            JointToParent::General(t) => t.rotate(v),
+            Step::General(_) => unreachable!(),
         }
     }
 
-    /// `Rᵀ v`: a vector of the parent in this frame's coordinates.
-    #[inline(always)]
-    pub fn rotate_inv(&self, v: Vec3<R>) -> Vec3<R> {
-        match *self {
-            JointToParent::Dh { c, s, ca, sa, .. } => {
-                let (y, z) = (v[1] * ca + v[2] * sa, v[2] * ca - v[1] * sa);
-                [c * v[0] + s * y, c * y - s * v[0], z]
+    /// Each step's fast form against the full products of its placement and motion, for
+    /// every kind of α and both joint kinds.
+    #[test]
+    fn fast_steps_equal_the_full_products() {
+        let alphas = [0.0, FRAC_PI_2, -FRAC_PI_2, PI, 0.7];
+        let mut joints = Vec::new();
+        for (k, &al) in alphas.iter().enumerate() {
+            for kind in [JointKind::Revolute, JointKind::Prismatic] {
+                joints.push(dh_joint(
+                    kind,
+                    0.3 - 0.1 * k as f64,
+                    al,
+                    0.05 * k as f64 - 0.1,
+                ));
             }
-            JointToParent::General(t) => t.rotate_inv(v),
+        }
+        let chain = chain_of(joints);
+        let mut parent = *chain.base();
+        for (i, j) in chain.joints().iter().enumerate() {
+            let q = 0.37 * i as f64 - 1.3;
+            let motion = match j.kind {
+                JointKind::Revolute => Transform::rot_z(q + j.offset),
+                JointKind::Prismatic => Transform::translation([0.0, 0.0, q + j.offset]),
+            };
+            let local = j.placement.compose(&motion);
+            let full = parent.compose(&local);
+            let fast = chain.joint_to_base(i, &parent, q);
+            let near = |a: Vec3, b: Vec3| sub(a, b).iter().all(|x| x.abs() < 1e-14);
+            assert!(near(fast.p, full.p), "joint {i}: {fast:?} {full:?}");
+            for r in 0..3 {
+                assert!(near(fast.r[r], full.r[r]), "joint {i}: {fast:?} {full:?}");
+            }
+            let x = chain.joint_to_parent(i, q);
+            assert!(near(x.p(), local.p), "joint {i}");
+            let v = [0.3, -1.1, 0.8];
+            assert!(near(x.rotate(v), local.rotate(v)), "joint {i}");
+            assert!(near(x.rotate_inv(v), local.rotate_inv(v)), "joint {i}");
+            parent = fast;
         }
     }
 }

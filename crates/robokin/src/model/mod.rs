@@ -6,12 +6,15 @@ mod coupling;
 mod dh;
 mod dh_from_chain;
 mod inertial;
+mod joint_frame;
 pub mod urdf;
 
-pub use chain::{check_limits, sample_range, Chain, Joint, JointKind, JointToParent};
+pub use chain::{check_limits, sample_range, Chain, Joint, JointKind};
 pub use coupling::Coupling;
 pub use dh::{chain_from_dh, Convention, DhRow};
 pub use dh_from_chain::{dh_from_chain, DhTable, DH_EPS};
 pub use inertial::{Body, Drive, LinkInertia, Mat3};
+pub(crate) use joint_frame::DhFrame;
+pub use joint_frame::JointToParent;
 
 pub use crate::errors::ModelError;

@@ -207,25 +207,31 @@ impl<R: Real> Transform<R> {
     #[inline(always)]
     pub fn then_rot_z(&self, angle: R) -> Transform<R> {
         let (s, c) = Real::sin_cos(angle);
+        self.then_turn_z(CosSin { c, s })
+    }
+
+    /// `self · Rz(θ)` with `turn` the turn by θ ([`Transform::then_rot_z`] after its
+    /// `sin_cos`).
+    #[inline(always)]
+    pub fn then_turn_z(&self, turn: CosSin<R>) -> Transform<R> {
         let mut r = self.r;
         for row in r.iter_mut() {
-            let (x, y) = (row[0], row[1]);
-            row[0] = c * x + s * y;
-            row[1] = c * y - s * x;
+            (row[0], row[1]) = turn.turn_inv(row[0], row[1]);
         }
         Transform { r, p: self.p }
     }
 
-    /// `self · Tx(a) Rx(α) Tz(d)` with `ca = cos α`, `sa = sin α`: the DH step, without a full
-    /// product (columns 1 and 2 turn about column 0, the origin moves along columns 0 and 2).
+    /// `self · Tx(a) Rx(α) Tz(d)` with `alpha` the turn by α: the DH step, without a full
+    /// product (columns 1 and 2 turn about column 0, the origin moves along columns 0 and 2);
+    /// for α ∈ {0, ±π/2, π} ([`super::QuarterTurn`] etc.) the columns are only permuted, with
+    /// a sign.
     #[inline(always)]
-    pub fn then_dh(&self, a: f64, ca: f64, sa: f64, d: f64) -> Transform<R> {
+    pub fn then_dh(&self, a: f64, alpha: impl Turn<R>, d: f64) -> Transform<R> {
         let mut r = self.r;
         let mut p = self.p;
         for (row, pk) in r.iter_mut().zip(p.iter_mut()) {
-            let (x, y, z) = (row[0], row[1], row[2]);
-            row[1] = y * ca + z * sa;
-            row[2] = z * ca - y * sa;
+            let x = row[0];
+            (row[1], row[2]) = alpha.turn_inv(row[1], row[2]);
             *pk += x * a + row[2] * d;
         }
         Transform { r, p }
@@ -303,7 +309,25 @@ mod tests {
             .compose(&Transform::translation([a, 0.0, 0.0]))
             .compose(&Transform::rot_x(alpha))
             .compose(&Transform::translation([0.0, 0.0, d]));
-        assert!(close(&t.then_dh(a, alpha.cos(), alpha.sin(), d), &full));
+        let turn = CosSin {
+            c: alpha.cos(),
+            s: alpha.sin(),
+        };
+        assert!(close(&t.then_dh(a, turn, d), &full));
+        // The exact turns against the full product at α ∈ {0, ±π/2, π}.
+        for (alpha, fixed) in [
+            (0.0, FixedTurn::Zero),
+            (std::f64::consts::FRAC_PI_2, FixedTurn::Quarter),
+            (-std::f64::consts::FRAC_PI_2, FixedTurn::QuarterBack),
+            (std::f64::consts::PI, FixedTurn::Half),
+        ] {
+            let full = t
+                .compose(&Transform::translation([a, 0.0, 0.0]))
+                .compose(&Transform::rot_x(alpha))
+                .compose(&Transform::translation([0.0, 0.0, d]));
+            let fast: Transform = with_turn!(fixed, |turn| t.then_dh(a, turn, d));
+            assert!(close(&fast, &full), "{fixed:?}");
+        }
     }
 
     #[test]
