@@ -67,13 +67,23 @@ def pose_error(robot: rk.Robot, q: np.ndarray, T: np.ndarray) -> float:
     return float(np.abs(robot.fk(q) - T).max())
 
 
-def eaik_solutions(robot: rk.Robot, T: np.ndarray) -> np.ndarray:
+# EAIK is given each problem in a base tilted off the coordinate axes by this rotation (the
+# same joint values solve it): on coordinate-aligned axes its answers depend on the pose's
+# last bits. With the chain's quarter turns exact (issue #16), the AL5D's poses differ from
+# the old ones by 2e-16 and EAIK, given them as they are, found no solution of any.
+TILT = (rot_x(0.3) @ rot_y(0.2))[:3, :3]
+
+
+def eaik_solutions(robot: rk.Robot, T: np.ndarray, tilt: np.ndarray = TILT) -> np.ndarray:
     """EAIK's solutions of the full pose ``T``: its candidates that reproduce ``T``, with
-    the pose converted to its tool frame (``T.R · M.Rᵀ``, see the module docstring)."""
+    the pose converted to its tool frame (``T.R · M.Rᵀ``, see the module docstring), the arm
+    and the pose turned by ``tilt`` about the base origin (axes, offsets and the pose's
+    rotation and position all premultiplied: the joint values are the same)."""
     H, P, R0 = axes_offsets(robot)
-    Te = T.copy()
-    Te[:3, :3] = T[:3, :3] @ R0.T
-    Q = np.asarray(eaik_hp.HPRobot(H, P).IK(Te).Q).reshape(-1, robot.n)
+    Te = np.eye(4)
+    Te[:3, :3] = tilt @ T[:3, :3] @ R0.T @ tilt.T
+    Te[:3, 3] = tilt @ T[:3, 3]
+    Q = np.asarray(eaik_hp.HPRobot(H @ tilt.T, P @ tilt.T).IK(Te).Q).reshape(-1, robot.n)
     return Q[[pose_error(robot, x, T) < EAIK_POSE_TOL for x in Q]]
 
 
@@ -148,10 +158,11 @@ def test_random_arms_agree_with_eaik(kind, seed):
 @pytest.mark.oracle("eaik")
 def test_eaik_needs_its_tool_frame_and_is_coarse_on_the_axis_aligned_4r():
     """The two facts of the module docstring, on the AL5D: the raw robokin pose gives EAIK
-    nothing exact, and its solutions of the converted pose are good to ~1.5e-8 only (robokin's
-    to 1e-15); on a tilted base the same arm is solved by EAIK to better than 1e-9."""
+    nothing exact, and its solutions of the converted pose are good to ~1.5e-8 only, or
+    missing (robokin's to 1e-15); on a tilted base the same arm is solved by EAIK to better
+    than 1e-9 (and :func:`eaik_solutions` tilts it once more)."""
     robot = rk.models.load("al5d")
-    H, P, _ = axes_offsets(robot)
+    H, P, R0 = axes_offsets(robot)
     rng = np.random.default_rng(5)
     qs = robot.random_q(100, rng=rng)
     raw = [
@@ -159,10 +170,17 @@ def test_eaik_needs_its_tool_frame_and_is_coarse_on_the_axis_aligned_4r():
         for q in qs
     ]
     assert min(raw) > 1e-3
-    worst = max(
-        pose_error(robot, s, robot.fk(q)) for q in qs for s in eaik_solutions(robot, robot.fk(q))
-    )
-    assert 1e-9 < worst < EAIK_POSE_TOL
+
+    def best(q: np.ndarray) -> float:
+        """EAIK's closest candidate to ``fk(q)`` given the aligned arm as it is."""
+        T = robot.fk(q)
+        Te = T.copy()
+        Te[:3, :3] = T[:3, :3] @ R0.T
+        return min(pose_error(robot, x, T) for x in eaik_hp.HPRobot(H, P).IK(Te).Q)
+
+    # Coarse (about 1.5e-8 at best: the module docstring) or, on the exact quarter turns of
+    # the chain, no solution at all: not within 1e-9 on every pose.
+    assert max(best(q) for q in qs) > 1e-9
     # (the AL5D's ±90° waist leaves out the reach over the top: every solution is of the pose)
     ours = max(pose_error(robot, s, robot.fk(q)) for q in qs for s in robot.ik_all(robot.fk(q)))
     assert ours < 1e-13

@@ -416,9 +416,21 @@ impl Chain {
         let j = &self.joints[i];
         let x = q + j.offset;
         let t = parent_to_base;
-        // The joint's motion inside each α's branch: what leaves a branch is computed there,
-        // so the branches do not end in register moves to meet (as the permuted columns of a
-        // bare DH step did).
+        if R::LANES == 1 {
+            // On `f64`, the α branches meet after the DH step (aba 6,076 instructions a call
+            // against 6,228 with the turn by θ in each branch, jacobian 1,491 against 1,538).
+            let at = match &self.steps[i] {
+                &Step::Dh { a, alpha, d, .. } => with_turn!(alpha, |turn| t.then_dh(a, turn, d)),
+                Step::General(g) => t.compose(&Transform::splat(g)),
+            };
+            return match j.kind {
+                JointKind::Revolute => at.then_rot_z(x),
+                JointKind::Prismatic => at.then_trans_z(x),
+            };
+        }
+        // On lanes, the joint's motion inside each α's branch: what leaves a branch is computed
+        // there, so the branches do not end in register moves to meet (as the permuted columns
+        // of a bare DH step did: fk-lanes 607 against 590). The same operations either way.
         match (&self.steps[i], j.kind) {
             (&Step::Dh { a, alpha, d, .. }, JointKind::Revolute) => {
                 let (s, c) = Real::sin_cos(x);
