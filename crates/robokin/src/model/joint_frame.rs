@@ -6,7 +6,9 @@ use crate::spatial::{with_turn, CosSin, FixedTurn, Transform, Turn, Vec3};
 
 /// A joint's moving frame in its parent's (see [`Chain::joint_to_parent`]): after a DH step
 /// `Tx(a) Rx(α) Tz(d)` the rotation is `Rx(α) Rz(θ)`, which turns a vector in 12 operations
-/// instead of a general product's 15, in 6 for α ∈ {0, ±π/2, π} ([`DhFrame`]).
+/// instead of a general product's 15, in 6 for α ∈ {0, ±π/2, π}.
+///
+/// [`Chain::joint_to_parent`]: super::Chain::joint_to_parent
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointToParent<R = f64> {
     /// `R = Rx(α) Rz(θ)` with `c, s = cos θ, sin θ` and α the chain's (the same in every

@@ -6,7 +6,7 @@
 //! ([`Turn::turn_inv`]). For `φ ∈ {0, π/2, −π/2, π}`, `c` and `s` are 0 or ±1 and each is a
 //! permutation with a sign change: a chain decides once which of these its fixed angles are
 //! ([`FixedTurn::of`]), and the kernels run the variant's own straight-line code
-//! ([`with_turn!`]), so single calls and lane batches (the same generic code on `f64` and on
+//! (`with_turn!`), so single calls and lane batches (the same generic code on `f64` and on
 //! lanes) skip the products by 0 and ±1.
 
 use crate::lanes::Real;
@@ -130,7 +130,8 @@ impl<R: Real> Turn<R> for HalfTurn {
 }
 
 /// A fixed angle of a chain (a DH step's α): one of the exact turns, or any other by its
-/// cosine and sine. [`with_turn!`] runs code generic over [`Turn`] on the variant's type.
+/// cosine and sine. The crate's `with_turn!` runs code generic over [`Turn`] on the variant's
+/// type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FixedTurn {
     /// 0: [`NoTurn`].
