@@ -370,25 +370,29 @@ mod batched {
     mod tests {
         use super::*;
         use crate::lane_batch::three_joint_chain;
+        use crate::model::quarter_turn_chain;
         use crate::Transform;
 
         /// Both copies of a group (baseline and AVX2) give the bits of single configurations.
         #[test]
         fn both_copies_of_a_group_equal_single_configurations() {
             let tool = Transform::rot_x(0.4).compose(&Transform::translation([0.1, 0.0, 0.2]));
-            let chain = three_joint_chain(tool.inverse(), tool);
-            let q: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).sin() * 2.0).collect();
-            for (what, stride) in [
-                (What::Fk, 16),
-                (What::FkAll, 64),
-                (What::Jacobian(Frame::Base), 18),
-                (What::Jacobian(Frame::Tool), 18),
-            ] {
-                let kernel = Kinematics {
-                    chain: &chain,
-                    what,
-                };
-                crate::lane_batch::check_copies(kernel, &[(q[..].into(), 3)], stride);
+            let chains = [
+                three_joint_chain(tool.inverse(), tool),
+                quarter_turn_chain(tool.inverse(), tool),
+            ];
+            for chain in &chains {
+                let n = chain.n();
+                let q: Vec<f64> = (0..4 * n).map(|i| (i as f64 * 0.77).sin() * 2.0).collect();
+                for (what, stride) in [
+                    (What::Fk, 16),
+                    (What::FkAll, 16 * (n + 1)),
+                    (What::Jacobian(Frame::Base), 6 * n),
+                    (What::Jacobian(Frame::Tool), 6 * n),
+                ] {
+                    let kernel = Kinematics { chain, what };
+                    crate::lane_batch::check_copies(kernel, &[(q[..].into(), n)], stride);
+                }
             }
         }
     }

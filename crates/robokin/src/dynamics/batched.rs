@@ -262,6 +262,7 @@ impl Kernel for Aba {
 mod tests {
     use super::*;
     use crate::lane_batch::three_joint_chain;
+    use crate::model::quarter_turn_chain;
     use crate::model::{Drive, LinkInertia};
     use crate::Transform;
 
@@ -281,22 +282,26 @@ mod tests {
             },
         };
         let id = Transform::IDENTITY;
-        let chain = three_joint_chain(id, id)
-            .with_inertias(vec![link(2.0), link(1.0), link(0.5)])
-            .unwrap();
-        let dy = Dynamics::new(&chain).unwrap();
-        let q: Vec<f64> = (0..12).map(|i| (i as f64 * 0.77).sin() * 2.0).collect();
-        let qd: Vec<f64> = (0..12).map(|i| [0.0, 1.5, -0.8][i % 3]).collect();
-        let ins = [(q[..].into(), 3), (qd[..].into(), 3), (q[..].into(), 3)];
-        let g = [1.0, 0.0, -9.81];
-        let wrench = false;
-        check(&dy, &ins, Rnea { gravity: g, wrench }, 3);
-        check(&dy, &ins, Crba, 9);
-        check(&dy, &ins, Coriolis, 9);
-        check(&dy, &ins, Gravity(g), 3);
-        check(&dy, &ins, Aba(g), 3);
-        check(&dy, &ins, KineticEnergy, 1);
-        check(&dy, &ins, PotentialEnergy(g), 1);
+        let masses = [2.0, 1.0, 0.5, 0.8, 0.3];
+        for chain in [three_joint_chain(id, id), quarter_turn_chain(id, id)] {
+            let n = chain.n();
+            let chain = chain
+                .with_inertias(masses[..n].iter().map(|&m| link(m)).collect())
+                .unwrap();
+            let dy = Dynamics::new(&chain).unwrap();
+            let q: Vec<f64> = (0..4 * n).map(|i| (i as f64 * 0.77).sin() * 2.0).collect();
+            let qd: Vec<f64> = (0..4 * n).map(|i| [0.0, 1.5, -0.8][i % 3]).collect();
+            let ins = [(q[..].into(), n), (qd[..].into(), n), (q[..].into(), n)];
+            let g = [1.0, 0.0, -9.81];
+            let wrench = false;
+            check(&dy, &ins, Rnea { gravity: g, wrench }, n);
+            check(&dy, &ins, Crba, n * n);
+            check(&dy, &ins, Coriolis, n * n);
+            check(&dy, &ins, Gravity(g), n);
+            check(&dy, &ins, Aba(g), n);
+            check(&dy, &ins, KineticEnergy, 1);
+            check(&dy, &ins, PotentialEnergy(g), 1);
+        }
     }
 
     fn check<K: Kernel>(dy: &Dynamics, ins: &Inputs<'_>, kernel: K, stride: usize) {

@@ -529,6 +529,39 @@ impl Chain {
     }
 }
 
+/// A chain for the lane tests whose DH steps take every turn of α: π/2, 0, −π/2, π and a
+/// general 0.7 (modified DH, so that row i's α is joint i's step), revolute and prismatic.
+#[cfg(test)]
+pub(crate) fn quarter_turn_chain(base: Transform, tool: Transform) -> Chain {
+    use crate::{chain_from_dh, Convention, DhRow};
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let rows: Vec<DhRow> = [
+        (JointKind::Revolute, FRAC_PI_2),
+        (JointKind::Prismatic, 0.0),
+        (JointKind::Revolute, -FRAC_PI_2),
+        (JointKind::Revolute, PI),
+        (JointKind::Prismatic, 0.7),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, &(kind, alpha))| DhRow {
+        kind: Some(kind),
+        // (a prismatic joint's θ turns its frame after the step: a general step)
+        theta: if kind == JointKind::Revolute {
+            0.3
+        } else {
+            0.0
+        },
+        d: 0.2 - 0.05 * i as f64,
+        a: 0.1 * i as f64,
+        alpha,
+        limits: None,
+        name: String::new(),
+    })
+    .collect();
+    chain_from_dh(&rows, Convention::Modified, base, tool).expect("a valid table")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -580,6 +613,18 @@ mod tests {
                 FixedTurn::Half
             ]
         );
+        // The lane tests' chain takes every kind of turn.
+        let id = Transform::IDENTITY;
+        let lanes: Vec<String> = quarter_turn_chain(id, id)
+            .steps
+            .iter()
+            .map(|s| match s {
+                Step::Dh { alpha, .. } => format!("{alpha:?}"),
+                Step::General(_) => "General".into(),
+            })
+            .collect();
+        assert_eq!(lanes[..4], ["Quarter", "Zero", "QuarterBack", "Half"]);
+        assert!(lanes[4].starts_with("Other"), "{lanes:?}");
         // Other angles keep the cosine and sine as computed (today's bits).
         for (k, al) in kinds[4..].iter().zip(&alphas[4..]) {
             let r = Transform::rot_x(*al).r;

@@ -9,6 +9,8 @@ mod inertial;
 mod joint_frame;
 pub mod urdf;
 
+#[cfg(test)]
+pub(crate) use chain::quarter_turn_chain;
 pub use chain::{check_limits, sample_range, Chain, Joint, JointKind};
 pub use coupling::Coupling;
 pub use dh::{chain_from_dh, Convention, DhRow};
