@@ -65,6 +65,7 @@ use crate::rng::SplitMix64;
 use crate::spatial::{rotation_log, Transform, RIGID_TOL};
 use search::*;
 use std::f64::consts::PI;
+use std::mem::ManuallyDrop;
 use work::Work;
 
 /// Why a solve ended.
@@ -261,11 +262,8 @@ pub struct Solver<'c> {
     e_best: Option<[f64; 6]>,
     /// More joints than the task's generic rank: steer the null space towards `pref`.
     redundant: bool,
-    /// The vectors (see [`work`]).
-    w: Work,
-    /// The `m × m` system of the null-space projection (`m ≤ 6` weighted rows).
-    jjt: [f64; 36],
-    y: [f64; 6],
+    /// The vectors (see [`work`]), handed to the thread's next solver on drop.
+    w: ManuallyDrop<Box<Work>>,
     /// The arm's closed form, used for full-pose targets (see [`Solver::with_closed_form`]).
     closed_form: Option<ClosedForm<'c>>,
     /// The scratch of a free-joint sweep ([`Solver::with_free_joint`] only).
@@ -324,8 +322,6 @@ impl<'c> Solver<'c> {
             e_best: None,
             redundant: n > task_rank,
             w: Work::for_joints(n, &joint),
-            jjt: [0.0; 36],
-            y: [0.0; 6],
             closed_form: None,
             free_solutions: None,
         })
@@ -364,23 +360,24 @@ impl<'c> Solver<'c> {
     /// The closed-form solution of `target` nearest `self.w.pref` into `self.w.best`; false when
     /// there is none (no closed form here, or no exact solution within the limits).
     fn nearest_closed_form(&mut self, target: &Transform) -> bool {
+        let w = &mut **self.w;
         let mut best_d = f64::INFINITY;
         let mut near = Nearest {
-            pref: &self.w.pref,
-            lower: &self.w.lower,
-            upper: &self.w.upper,
-            turns: &self.w.turns,
-            wraps: &self.w.wraps,
-            trial: &mut self.w.trial,
-            best: &mut self.w.best,
+            pref: &w.pref,
+            lower: &w.lower,
+            upper: &w.upper,
+            turns: &w.turns,
+            wraps: &w.wraps,
+            trial: &mut w.trial,
+            best: &mut w.best,
         };
         match self.closed_form {
             None => return false,
             Some(ClosedForm::Arm(analytic)) => {
-                let solutions = self.w.solutions.as_deref_mut().expect("made with the form");
+                let solutions = w.solutions.as_deref_mut().expect("made with the form");
                 analytic.solve(target, analytic::Options { limits: true }, solutions);
                 for sol in solutions.as_slice().iter().filter(|s| s.exact) {
-                    near.visit(&sol.q[..self.w.q.len()], &mut best_d);
+                    near.visit(&sol.q[..w.q.len()], &mut best_d);
                 }
             }
             Some(ClosedForm::Free(redundant)) => {
@@ -389,8 +386,8 @@ impl<'c> Solver<'c> {
                     .free_solutions
                     .as_deref_mut()
                     .expect("set with the form");
-                let turns = self.w.turns[j] || self.w.wraps[j];
-                redundant.sweep(target, self.w.pref[j], turns, scratch, |q| {
+                let turns = w.turns[j] || w.wraps[j];
+                redundant.sweep(target, w.pref[j], turns, scratch, |q| {
                     near.visit(q, &mut best_d)
                 });
             }
@@ -467,8 +464,14 @@ impl<'c> Solver<'c> {
                 .into());
             }
             Some(q0) => self.w.pref.copy_from_slice(q0),
-            None => self.w.pref.copy_from_slice(&self.w.middle),
+            None => {
+                let w = &mut **self.w;
+                w.pref.copy_from_slice(&w.middle);
+            }
         }
+        // Nothing of an earlier solve is read: the best configuration starts as a new
+        // solver's, whatever the vectors last held (see `work`).
+        self.w.best.fill(0.0);
         let closed_form = self.nearest_closed_form(target);
         self.e_best = None;
         if closed_form {
@@ -491,15 +494,12 @@ impl<'c> Solver<'c> {
         let mut attempts = 0;
         let mut converged = false;
         while attempts <= opts.restarts {
+            let w = &mut **self.w;
             if attempts == 0 {
-                let start = if closed_form {
-                    &self.w.best
-                } else {
-                    &self.w.pref
-                };
-                self.w.q.copy_from_slice(start);
+                let start = if closed_form { &w.best } else { &w.pref };
+                w.q.copy_from_slice(start);
             } else {
-                for (qi, &(lo, hi)) in self.w.q.iter_mut().zip(&self.w.sample) {
+                for (qi, &(lo, hi)) in w.q.iter_mut().zip(&w.sample) {
                     *qi = lo + (hi - lo) * rng.next_f64();
                 }
             }
@@ -508,7 +508,8 @@ impl<'c> Solver<'c> {
             iterations += used;
             if f < best_f || end == End::Converged {
                 best_f = f;
-                self.w.best.copy_from_slice(&self.w.q);
+                let w = &mut **self.w;
+                w.best.copy_from_slice(&w.q);
                 self.e_best = Some(self.e);
             }
             match end {
@@ -523,11 +524,13 @@ impl<'c> Solver<'c> {
         if !converged {
             // The attempts give up on slow progress; the best of them is followed to its
             // least-squares minimum, the closest the arm gets.
-            self.w.q.copy_from_slice(&self.w.best);
+            let w = &mut **self.w;
+            w.q.copy_from_slice(&w.best);
             let (end, used, f) = self.attempt(target, opts, true);
             iterations += used;
             if f <= best_f {
-                self.w.best.copy_from_slice(&self.w.q);
+                let w = &mut **self.w;
+                w.best.copy_from_slice(&w.q);
                 self.e_best = Some(self.e);
             }
             converged = end == End::Converged;
@@ -557,8 +560,9 @@ impl<'c> Solver<'c> {
     /// unless the wrap moved a joint or it is not known; then a forward kinematics.
     fn finish(&mut self, target: &Transform, tol: f64, out: &mut [f64]) -> (f64, f64, bool) {
         let mut wrapped = false;
-        for (i, x) in self.w.best.iter_mut().enumerate() {
-            if self.w.wraps[i] {
+        let w = &mut **self.w;
+        for (i, x) in w.best.iter_mut().enumerate() {
+            if w.wraps[i] {
                 let y = analytic::wrap(*x);
                 wrapped |= y != *x;
                 *x = y;

@@ -203,8 +203,9 @@ impl Solver<'_> {
     /// [`Solver::normal_equations`] with the weight of row `r` `weight(r)`.
     #[inline(always)]
     fn normal_equations_by(&mut self, n: usize, e: &[f64; 6], weight: impl Fn(usize) -> f64) {
-        let jac = &self.w.jac[..6 * n];
-        let (a, g) = (&mut self.w.a[..n * n], &mut self.w.g[..n]);
+        let w = &mut **self.w;
+        let jac = &w.jac[..6 * n];
+        let (a, g) = (&mut w.a[..n * n], &mut w.g[..n]);
         // Entry by entry, its six row terms `(w_r J_ri) J_rk` summed in a register in the
         // order r = 0..5, with `w_r J_ri` once per joint `i`; the loop over `k` runs over `0..n`
         // with the triangle chosen by a test, so that a constant `n` unrolls it (see `small`).
@@ -233,13 +234,10 @@ impl Solver<'_> {
     /// a joint was held. Reads and writes the lower triangles only.
     #[inline(always)]
     pub(super) fn damped_step(&mut self, n: usize, lambda: f64) -> Option<bool> {
-        let (m, h, held) = (
-            &mut self.w.m[..n * n],
-            &mut self.w.h[..n],
-            &mut self.w.held[..n],
-        );
-        let (a, g, q) = (&self.w.a[..n * n], &self.w.g[..n], &self.w.q[..n]);
-        let (lower, upper) = (&self.w.lower[..n], &self.w.upper[..n]);
+        let w = &mut **self.w;
+        let (m, h, held) = (&mut w.m[..n * n], &mut w.h[..n], &mut w.held[..n]);
+        let (a, g, q) = (&w.a[..n * n], &w.g[..n], &w.q[..n]);
+        let (lower, upper) = (&w.lower[..n], &w.upper[..n]);
         let mut any = false;
         // The entries of `A + λ I`, read by the kernel where it needs them (no copy).
         let damped = |i: usize, k: usize| {
@@ -315,8 +313,9 @@ impl Solver<'_> {
     /// `self.w.null = ½ N (q_pref − q)` at the current linearisation; false when the projection
     /// cannot be formed (then no null-space step is taken).
     pub(super) fn null_step(&mut self) -> bool {
+        let ws = &mut **self.w;
         let n = self.kin.n();
-        let (jac, w) = (&self.w.jac, &self.weights);
+        let (jac, w) = (&ws.jac, &self.weights);
         let mut rows = [0usize; 6];
         let mut m = 0;
         for (r, &wr) in w.iter().enumerate() {
@@ -326,41 +325,38 @@ impl Solver<'_> {
             }
         }
         let rows = &rows[..m];
-        for (i, d) in self.w.null.iter_mut().enumerate() {
-            *d = self.w.pref[i] - self.w.q[i];
-            if self.w.wraps[i] {
+        for (i, d) in ws.null.iter_mut().enumerate() {
+            *d = ws.pref[i] - ws.q[i];
+            if ws.wraps[i] {
                 *d = analytic::wrap(*d);
             }
         }
         // J_W J_Wᵀ + δ I and J_W z.
         let mut trace = 0.0;
         for (a, &ra) in rows.iter().enumerate() {
-            self.y[a] = w[ra].sqrt()
-                * (0..n)
-                    .map(|i| jac[ra * n + i] * self.w.null[i])
-                    .sum::<f64>();
+            ws.y[a] = w[ra].sqrt() * (0..n).map(|i| jac[ra * n + i] * ws.null[i]).sum::<f64>();
             for (b, &rb) in rows.iter().enumerate().take(a + 1) {
                 let v = (w[ra] * w[rb]).sqrt()
                     * (0..n)
                         .map(|i| jac[ra * n + i] * jac[rb * n + i])
                         .sum::<f64>();
-                self.jjt[a * m + b] = v;
-                self.jjt[b * m + a] = v;
+                ws.jjt[a * m + b] = v;
+                ws.jjt[b * m + a] = v;
             }
-            trace += self.jjt[a * m + a];
+            trace += ws.jjt[a * m + a];
         }
         let delta = 1e-12 * trace.max(f64::MIN_POSITIVE);
         for a in 0..m {
-            self.jjt[a * m + a] += delta;
+            ws.jjt[a * m + a] += delta;
         }
-        if !cholesky_solve(&mut self.jjt[..m * m], m, &mut self.y[..m], 0.0) {
+        if !cholesky_solve(&mut ws.jjt[..m * m], m, &mut ws.y[..m], 0.0) {
             return false;
         }
-        for (i, d) in self.w.null.iter_mut().enumerate() {
+        for (i, d) in ws.null.iter_mut().enumerate() {
             let back: f64 = rows
                 .iter()
                 .enumerate()
-                .map(|(a, &r)| w[r].sqrt() * jac[r * n + i] * self.y[a])
+                .map(|(a, &r)| w[r].sqrt() * jac[r * n + i] * ws.y[a])
                 .sum();
             *d = 0.5 * (*d - back);
         }
@@ -401,8 +397,9 @@ impl Solver<'_> {
         opts: &Options,
         polish: bool,
     ) -> (End, usize, f64) {
-        clamp_into(&mut self.w.q, &self.w.lower, &self.w.upper, &self.w.turns);
-        let e = pose_error(target, &self.kin.jacobian(&self.w.q, &mut self.w.jac));
+        let w = &mut **self.w;
+        clamp_into(&mut w.q, &w.lower, &w.upper, &w.turns);
+        let e = pose_error(target, &self.kin.jacobian(&w.q, &mut w.jac));
         self.e = e;
         self.normal_equations(n, &e);
         let (mut f, converged) = self.evaluate(&e, opts.tol);
@@ -429,28 +426,25 @@ impl Solver<'_> {
             };
             let null = with_null && f > NULL_SPACE_MIN_F && self.null_step();
             // The slices once, so that the loops unroll without bounds checks.
-            let (q, h, trial) = (&self.w.q[..n], &mut self.w.h[..n], &mut self.w.trial[..n]);
+            let w = &mut **self.w;
+            let (q, h, trial) = (&w.q[..n], &mut w.h[..n], &mut w.trial[..n]);
             if null {
-                for (hi, &ni) in h.iter_mut().zip(&self.w.null[..n]) {
+                for (hi, &ni) in h.iter_mut().zip(&w.null[..n]) {
                     *hi += ni;
                 }
             }
             for i in 0..n {
                 trial[i] = q[i] + h[i];
             }
-            let clamped = clamp_into(
-                trial,
-                &self.w.lower[..n],
-                &self.w.upper[..n],
-                &self.w.turns[..n],
-            );
+            let clamped = clamp_into(trial, &w.lower[..n], &w.upper[..n], &w.turns[..n]);
             // The trial's pose, with the joint axes that its Jacobian is made of when the
             // step is taken (rejected and converging trials need none: about a fifth).
-            let tool = self.kin.axes(&self.w.trial, &mut self.w.jac_trial);
+            let tool = self.kin.axes(&w.trial, &mut w.jac_trial);
             let e_trial = pose_error(target, &tool);
             let (f_trial, converged) = self.evaluate(&e_trial, opts.tol);
             if converged {
-                self.w.q.copy_from_slice(&self.w.trial);
+                let w = &mut **self.w;
+                w.q.copy_from_slice(&w.trial);
                 self.e = e_trial;
                 return (End::Converged, it, f_trial);
             }
@@ -468,9 +462,10 @@ impl Solver<'_> {
                 }
                 lambda = lambda.max(f64::MIN_POSITIVE);
                 nu = 2.0;
-                std::mem::swap(&mut self.w.q, &mut self.w.trial);
-                self.kin.columns(&tool, &mut self.w.jac_trial);
-                std::mem::swap(&mut self.w.jac, &mut self.w.jac_trial);
+                let w = &mut **self.w;
+                std::mem::swap(&mut w.q, &mut w.trial);
+                self.kin.columns(&tool, &mut w.jac_trial);
+                std::mem::swap(&mut w.jac, &mut w.jac_trial);
                 self.e = e_trial;
                 self.normal_equations(n, &e_trial);
                 f = f_trial;
@@ -630,7 +625,8 @@ mod tests {
         let target = fk(&chain, &[0.5, -0.2, 0.9, 1.4, -0.6, 0.1]);
         let mut s = Solver::new(&chain, [1.0; 6], 6).unwrap();
         s.w.q.copy_from_slice(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
-        let e = pose_error(&target, &s.kin.jacobian(&s.w.q, &mut s.w.jac));
+        let w = &mut **s.w;
+        let e = pose_error(&target, &s.kin.jacobian(&w.q, &mut w.jac));
         s.normal_equations(6, &e);
         for lambda in [1e-9, 1e-3, 0.1, 10.0] {
             assert_eq!(s.damped_step(6, lambda), Some(false));
