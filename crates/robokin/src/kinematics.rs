@@ -173,8 +173,8 @@ fn six_rows<R>(out: &mut [R], n: usize) -> [&mut [R]; 6] {
 /// and axis `z_i` (rows 3–5) in the base frame, parked in `out[..6 n]` until the tool point
 /// is known; returns the tool pose (the bits of [`fk`]). [`jacobian_columns`] then makes the
 /// Jacobian of them: a search that needs the pose of every trial and the Jacobian of the
-/// trials it takes calls the second only for those.
-#[inline]
+/// trials it takes calls the second only for those (inlined into its AVX2 copy).
+#[inline(always)]
 pub(crate) fn joint_axes_into(chain: &Chain, q: &[f64], out: &mut [f64]) -> Transform {
     check_len(chain, q);
     joint_axes_lanes(chain, q, out)

@@ -58,11 +58,11 @@ use super::redundant::{FreeSolutions, Redundant};
 use crate::coupled::{Coupled, CoupledWorkspace};
 pub use crate::errors::IkError;
 use crate::errors::InputError;
-use crate::kinematics::{fk, jacobian_columns, jacobian_into, joint_axes_into, Frame};
+use crate::kinematics::{fk, jacobian_columns, joint_axes_into, Frame};
 use crate::linalg::{cholesky_solve, cholesky_solve_entries};
 use crate::model::{sample_range, Chain, JointKind};
 use crate::rng::SplitMix64;
-use crate::spatial::{rotation_log, Transform, RIGID_TOL};
+use crate::spatial::{rotation_log_series, Transform, RIGID_TOL};
 use search::*;
 use std::f64::consts::PI;
 use std::mem::ManuallyDrop;
@@ -224,7 +224,12 @@ impl Kinematics<'_> {
     #[inline(always)]
     fn jacobian(&mut self, q: &[f64], out: &mut [f64]) -> Transform {
         match self {
-            Kinematics::Chain(c) => jacobian_into(c, q, Frame::Base, out),
+            // The two passes of `jacobian_into` (the same bits), inlined where the search is.
+            Kinematics::Chain(c) => {
+                let tool = joint_axes_into(c, q, out);
+                jacobian_columns(c, &tool, Frame::Base, out);
+                tool
+            }
             Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
         }
     }
@@ -621,6 +626,7 @@ impl Nearest<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::jacobian_into;
     use crate::model::{chain_from_dh, Convention, DhRow};
 
     #[test]

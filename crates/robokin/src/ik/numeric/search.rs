@@ -50,6 +50,7 @@ pub(super) const GAUSS_NEWTON_DROP: f64 = 1e-2;
 pub(super) const NULL_SPACE_MIN_F: f64 = 0.5e-4;
 
 /// `[p* − p; log(R* Rᵀ)]`.
+#[inline(always)]
 pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
     let (a, b) = (&target.r, &t.r);
     let mut m = [[0.0; 3]; 3];
@@ -58,7 +59,7 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
             *x = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
         }
     }
-    let w = rotation_error(&m);
+    let w = rotation_log_series(&m);
     [
         target.p[0] - t.p[0],
         target.p[1] - t.p[1],
@@ -67,43 +68,6 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
         w[1],
         w[2],
     ]
-}
-
-/// Below this `‖vee(M − Mᵀ)‖² / 4 = sin² θ` (θ < 0.1 rad), [`rotation_error`] takes its
-/// angle from the series of `asin` instead of `atan2`.
-const SERIES_SIN2: f64 = 1e-2;
-
-/// The coefficients `c_k = (2k)! / (4ᵏ (k!)² (2k + 1))` of `asin(s) / s = Σ c_k s²ᵏ`,
-/// k = 0 to 7.
-const ASIN_SERIES: [f64; 8] = [
-    1.0,
-    1.0 / 6.0,
-    3.0 / 40.0,
-    5.0 / 112.0,
-    35.0 / 1152.0,
-    63.0 / 2816.0,
-    231.0 / 13312.0,
-    143.0 / 10240.0,
-];
-
-/// `log(m)` as [`rotation_log`], near the identity without its `atan2`: there
-/// `θ / sin θ = asin(s) / s` ([`ASIN_SERIES`]; `s = sin θ`, the norm of the skew part
-/// `w = vee(M − Mᵀ)/2 = s k`), whose first omitted term, `c_8 s¹⁶ < 1.2·10⁻¹⁸` for
-/// `s² < 10⁻²`, is under the rounding of the result. The last iterations of a converging
-/// attempt are there.
-pub(super) fn rotation_error(m: &[[f64; 3]; 3]) -> [f64; 3] {
-    let w = [
-        0.5 * (m[2][1] - m[1][2]),
-        0.5 * (m[0][2] - m[2][0]),
-        0.5 * (m[1][0] - m[0][1]),
-    ];
-    let s2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    // cos θ > 0: the small angle, not a near half turn (whose skew part is small too).
-    if s2 < SERIES_SIN2 && m[0][0] + m[1][1] + m[2][2] > 1.0 {
-        let k = ASIN_SERIES.iter().rev().fold(0.0, |k, &c| c + s2 * k);
-        return [k * w[0], k * w[1], k * w[2]];
-    }
-    rotation_log(m)
 }
 
 /// Projects `x` into the box `[lower, upper]`. A revolute joint whose limits span a full turn
@@ -374,6 +338,39 @@ impl Solver<'_> {
         opts: &Options,
         polish: bool,
     ) -> (End, usize, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, just checked.
+            return unsafe { self.attempt_avx2(target, opts, polish) };
+        }
+        self.attempt_sized(target, opts, polish)
+    }
+
+    /// [`Solver::attempt`] compiled for AVX2: the same code and arithmetic (no fused
+    /// multiply–add), so the same bits, in the three-operand encoding without SSE2's
+    /// register copies.
+    ///
+    /// # Safety
+    /// Only on a processor with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn attempt_avx2(
+        &mut self,
+        target: &Transform,
+        opts: &Options,
+        polish: bool,
+    ) -> (End, usize, f64) {
+        self.attempt_sized(target, opts, polish)
+    }
+
+    /// [`Solver::attempt`] in the copy for the chain's size.
+    #[inline(always)]
+    fn attempt_sized(
+        &mut self,
+        target: &Transform,
+        opts: &Options,
+        polish: bool,
+    ) -> (End, usize, f64) {
         // One copy of the attempt per arm size up to 8 joints, `n` a constant in each: the
         // small loops of the step (normal equations, Cholesky, predicted decrease) unroll and
         // lose their bounds checks (callgrind: see bench/README.md, numeric IK).
@@ -506,73 +503,13 @@ impl Solver<'_> {
 mod tests {
     use super::*;
     use crate::model::{chain_from_dh, Convention, DhRow};
-    use crate::spatial::norm;
-
-    /// `exp(θ k)` by Rodrigues' formula, written here as an independent check.
-    fn rodrigues(k: [f64; 3], theta: f64) -> [[f64; 3]; 3] {
-        let (s, c) = theta.sin_cos();
-        let mut r = [[0.0; 3]; 3];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = (1.0 - c) * k[i] * k[j] + if i == j { c } else { 0.0 };
-            }
-        }
-        let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x += s * skew[i][j];
-            }
-        }
-        r
-    }
-
-    /// Below and above the series' threshold (θ = 0.1), and beside a half turn, where the
-    /// skew part is small too: the angle and axis of Rodrigues' rotation, and the bits of
-    /// `rotation_log` up to a few units in the last place.
-    #[test]
-    fn the_rotation_error_is_the_log_near_the_identity_and_elsewhere() {
-        let k = {
-            let v = [0.3, -0.5, 0.81];
-            let l = norm(v);
-            v.map(|x| x / l)
-        };
-        for theta in [
-            0.0,
-            1e-12,
-            1e-7,
-            1e-4,
-            3e-3,
-            0.03,
-            0.0999,
-            0.1,
-            0.1001,
-            0.3,
-            2.0,
-            3.1,
-            PI - 1e-4,
-        ] {
-            let m = rodrigues(k, theta);
-            let (ours, log) = (rotation_error(&m), rotation_log(&m));
-            for i in 0..3 {
-                let ulps = 4.0 * f64::EPSILON * theta;
-                assert!(
-                    (ours[i] - log[i]).abs() <= ulps,
-                    "θ {theta}: {ours:?} {log:?}"
-                );
-                assert!(
-                    (ours[i] - theta * k[i]).abs() <= 1e-14 * theta.max(1e-300) + 1e-300,
-                    "θ {theta}: {ours:?}"
-                );
-            }
-        }
-    }
 
     /// The search's Jacobian in two passes (the axes for every trial, the columns for the
     /// taken ones) is the one-pass Jacobian's, bit for bit, in both frames, and the pose
     /// returned is the forward kinematics'.
     #[test]
     fn the_jacobian_in_two_passes_is_the_one_pass_jacobian() {
-        use crate::kinematics::{jacobian_columns, joint_axes_into};
+        use crate::kinematics::{jacobian_columns, jacobian_into, joint_axes_into};
         let rows: Vec<DhRow> = (0..7)
             .map(|i| DhRow {
                 kind: Some(if i == 2 {
@@ -643,5 +580,72 @@ mod tests {
                 "λ {lambda}: {solved} against {general}"
             );
         }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod avx2_tests {
+    use super::*;
+    use crate::model::{chain_from_dh, Convention, DhRow};
+
+    /// The AVX2 copy of the attempt (the same code in the three-operand encoding, no fused
+    /// multiply–add) ends every attempt as the baseline copy does, bit for bit: random 6R and
+    /// redundant 7R arms on the full pose (the null-space pull) and 3R arms on the position,
+    /// half of them within limits (the clamp, the held joints), from random starts, searching
+    /// and polishing.
+    #[test]
+    fn the_avx2_attempt_is_the_baseline_attempt() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = SplitMix64::new(16);
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+        let opts = Options::default();
+        let mut iterations = 0;
+        for k in 0..24 {
+            let n = [6, 7, 3][k % 3];
+            let limits = (k % 2 == 0).then_some((-2.0, 2.0));
+            let rows: Vec<DhRow> = (0..n)
+                .map(|_| DhRow {
+                    kind: Some(JointKind::Revolute),
+                    theta: u(-PI, PI),
+                    d: u(-0.5, 0.5),
+                    a: u(-0.5, 0.5),
+                    alpha: u(-PI, PI),
+                    limits,
+                    name: String::new(),
+                })
+                .collect();
+            let id = Transform::IDENTITY;
+            let chain = chain_from_dh(&rows, Convention::Standard, id, id).unwrap();
+            let (weights, rank) = if n == 3 {
+                ([1.0, 1.0, 1.0, 0.0, 0.0, 0.0], 3)
+            } else {
+                ([1.0; 6], 6)
+            };
+            let mut s = Solver::new(&chain, weights, rank).unwrap();
+            for j in 0..10 {
+                let goal: Vec<f64> = (0..n).map(|_| u(-1.9, 1.9)).collect();
+                let start: Vec<f64> = (0..n).map(|_| u(-1.9, 1.9)).collect();
+                let target = fk(&chain, &goal);
+                let polish = j % 4 == 3;
+                let mut run = |avx2: bool| {
+                    s.w.pref.copy_from_slice(&start);
+                    s.w.q.copy_from_slice(&start);
+                    let end = if avx2 {
+                        // SAFETY: the processor has AVX2, checked above.
+                        unsafe { s.attempt_avx2(&target, &opts, polish) }
+                    } else {
+                        s.attempt_sized(&target, &opts, polish)
+                    };
+                    (end, s.w.q.clone(), s.e)
+                };
+                let (baseline, avx2) = (run(false), run(true));
+                assert_eq!(baseline, avx2, "arm {k}, target {j}");
+                iterations += baseline.0 .1;
+            }
+        }
+        // The attempts ran: a few iterations each at least.
+        assert!(iterations > 24 * 10 * 3, "{iterations}");
     }
 }
