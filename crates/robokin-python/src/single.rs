@@ -127,25 +127,37 @@ pub(crate) fn pose_rows(obj: &Bound<'_, PyAny>) -> Option<[f64; 16]> {
     // SAFETY: attached; the values are copied out at once, no Python code runs meanwhile.
     if let Some(f) = unsafe { float64_fields(np, obj.as_ptr()) } {
         m.copy_from_slice(unsafe { c_values(f, &[4, 4])? });
+    } else if let Ok(t) = obj.cast_exact::<PyTuple>() {
+        read_rows(t.len() == 4, t.iter(), &mut m)?;
+    } else if let Ok(l) = obj.cast_exact::<PyList>() {
+        read_rows(l.len() == 4, l.iter(), &mut m)?;
     } else {
-        let rows: Vec<Bound<'_, PyAny>> = if let Ok(t) = obj.cast_exact::<PyTuple>() {
-            (t.len() == 4).then(|| t.iter().collect())?
-        } else if let Ok(l) = obj.cast_exact::<PyList>() {
-            (l.len() == 4).then(|| l.iter().collect())?
-        } else {
-            return None;
-        };
-        for (row, out) in rows.iter().zip(m.chunks_exact_mut(4)) {
-            if let Ok(t) = row.cast_exact::<PyTuple>() {
-                read_numbers(t.len() == 4, t.iter(), out)?;
-            } else if let Ok(l) = row.cast_exact::<PyList>() {
-                read_numbers(l.len() == 4, l.iter(), out)?;
-            } else {
-                return None;
-            }
-        }
+        return None;
     }
     Some(m)
+}
+
+/// The four rows `rows` of a pose (when `fits`: there are four), each a list or tuple of
+/// four numbers as [`read_numbers`] reads them, into `m`, row-major, without collecting
+/// them; `None` for anything else.
+fn read_rows<'py>(
+    fits: bool,
+    rows: impl Iterator<Item = Bound<'py, PyAny>>,
+    m: &mut [f64; 16],
+) -> Option<()> {
+    if !fits {
+        return None;
+    }
+    for (row, out) in rows.zip(m.chunks_exact_mut(4)) {
+        if let Ok(t) = row.cast_exact::<PyTuple>() {
+            read_numbers(t.len() == 4, t.iter(), out)?;
+        } else if let Ok(l) = row.cast_exact::<PyList>() {
+            read_numbers(l.len() == 4, l.iter(), out)?;
+        } else {
+            return None;
+        }
+    }
+    Some(())
 }
 
 /// The most values a list or tuple is copied into on the fast path.

@@ -181,7 +181,13 @@ pub fn check_joints(chain: &Chain) -> Result<(), IkError> {
 
 /// Checks mask weights: finite, non-negative, not all zero.
 pub fn check_weights(w: &[f64; 6]) -> Result<(), IkError> {
-    if w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || w.iter().all(|&x| x == 0.0) {
+    // `0 ≤ x < ∞` as two comparisons (false for a NaN), in one plain loop.
+    let (mut valid, mut any) = (true, false);
+    for &x in w {
+        valid &= (0.0..f64::INFINITY).contains(&x);
+        any |= x > 0.0;
+    }
+    if !(valid && any) {
         return Err(IkError::Weights { weights: *w });
     }
     Ok(())

@@ -91,6 +91,17 @@ pub(super) fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64], turns: &[b
     moved
 }
 
+/// Whether some `q[i]` is at (or beyond) its limit `lower[i]` or `upper[i]`: the joints
+/// that a step may have to hold (see [`Solver::damped_step`]).
+#[inline(always)]
+fn at_a_limit(q: &[f64], lower: &[f64], upper: &[f64]) -> bool {
+    let mut at = false;
+    for i in 0..q.len() {
+        at |= q[i] <= lower[i] || q[i] >= upper[i];
+    }
+    at
+}
+
 /// Entry `(i, k)` of the symmetric `n × n` matrix `a` of which only the lower triangle is
 /// set.
 #[inline(always)]
@@ -195,9 +206,10 @@ impl Solver<'_> {
     /// The damped step `h = (A + λ I)⁻¹ g`, solved again with the joints held that sit at a
     /// limit and would be pushed through it (the active set of the box constraints), so that
     /// the others still move. `None` when the system is not positive definite, else whether
-    /// a joint was held. Reads and writes the lower triangles only.
+    /// a joint was held. Reads and writes the lower triangles only. `at_limit`: some joint
+    /// of `self.w.q` is at a limit (else none can be held, and none is tested).
     #[inline(always)]
-    pub(super) fn damped_step(&mut self, n: usize, lambda: f64) -> Option<bool> {
+    pub(super) fn damped_step(&mut self, n: usize, lambda: f64, at_limit: bool) -> Option<bool> {
         let w = &mut **self.w;
         let (m, h, held) = (&mut w.m[..n * n], &mut w.h[..n], &mut w.held[..n]);
         let (a, g, q) = (&w.a[..n * n], &w.g[..n], &w.q[..n]);
@@ -231,6 +243,9 @@ impl Solver<'_> {
                 return None;
             }
             if pass == 0 {
+                if !at_limit {
+                    break;
+                }
                 for i in 0..n {
                     held[i] = (q[i] <= lower[i] && h[i] < 0.0) || (q[i] >= upper[i] && h[i] > 0.0);
                     any |= held[i];
@@ -396,6 +411,7 @@ impl Solver<'_> {
     ) -> (End, usize, f64) {
         let w = &mut **self.w;
         clamp_into(&mut w.q, &w.lower, &w.upper, &w.turns);
+        let mut at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
         let e = pose_error(target, &self.kin.jacobian(&w.q, &mut w.jac));
         self.e = e;
         self.normal_equations(n, &e);
@@ -413,7 +429,7 @@ impl Solver<'_> {
         // Whether the next trial may carry the null-space step (see the module notes).
         let mut with_null = false;
         for it in 1..=opts.max_iterations {
-            let Some(held) = self.damped_step(n, lambda) else {
+            let Some(held) = self.damped_step(n, lambda, at_limit) else {
                 lambda *= nu;
                 nu *= 2.0;
                 if lambda > lambda_max {
@@ -461,6 +477,7 @@ impl Solver<'_> {
                 nu = 2.0;
                 let w = &mut **self.w;
                 std::mem::swap(&mut w.q, &mut w.trial);
+                at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
                 self.kin.columns(&tool, &mut w.jac_trial);
                 std::mem::swap(&mut w.jac, &mut w.jac_trial);
                 self.e = e_trial;
@@ -566,7 +583,7 @@ mod tests {
         let e = pose_error(&target, &s.kin.jacobian(&w.q, &mut w.jac));
         s.normal_equations(6, &e);
         for lambda in [1e-9, 1e-3, 0.1, 10.0] {
-            assert_eq!(s.damped_step(6, lambda), Some(false));
+            assert_eq!(s.damped_step(6, lambda, true), Some(false));
             for i in 0..6 {
                 s.w.trial[i] = s.w.q[i] + s.w.h[i];
             }
