@@ -250,10 +250,13 @@ impl Kinematics<'_> {
         }
     }
 
-    /// Completes the Jacobian in `out` that [`Kinematics::axes`] began (`tool` its pose).
+    /// Completes the Jacobian in `out` (`6 n` values) that [`Kinematics::axes`] began (`tool`
+    /// its pose).
     #[inline(always)]
     fn columns(&self, tool: &Transform, out: &mut [f64]) {
         if let Kinematics::Chain(c) = self {
+            // The chain's joint count is `out`'s: a caller's constant size reaches the loop.
+            assert_eq!(6 * c.n(), out.len(), "a column of six rows per joint");
             jacobian_columns(c, tool, Frame::Base, out);
         }
     }

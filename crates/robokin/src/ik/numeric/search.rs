@@ -412,7 +412,7 @@ impl Solver<'_> {
         let w = &mut **self.w;
         clamp_into(&mut w.q, &w.lower, &w.upper, &w.turns);
         let mut at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
-        let e = pose_error(target, &self.kin.jacobian(&w.q, &mut w.jac));
+        let e = pose_error(target, &self.kin.jacobian(&w.q[..n], &mut w.jac[..6 * n]));
         self.e = e;
         self.normal_equations(n, &e);
         let (mut f, converged) = self.evaluate(&e, opts.tol);
@@ -452,7 +452,7 @@ impl Solver<'_> {
             let clamped = clamp_into(trial, &w.lower[..n], &w.upper[..n], &w.turns[..n]);
             // The trial's pose, with the joint axes that its Jacobian is made of when the
             // step is taken (rejected and converging trials need none: about a fifth).
-            let tool = self.kin.axes(&w.trial, &mut w.jac_trial);
+            let tool = self.kin.axes(&w.trial[..n], &mut w.jac_trial[..6 * n]);
             let e_trial = pose_error(target, &tool);
             let (f_trial, converged) = self.evaluate(&e_trial, opts.tol);
             if converged {
@@ -478,7 +478,7 @@ impl Solver<'_> {
                 let w = &mut **self.w;
                 std::mem::swap(&mut w.q, &mut w.trial);
                 at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
-                self.kin.columns(&tool, &mut w.jac_trial);
+                self.kin.columns(&tool, &mut w.jac_trial[..6 * n]);
                 std::mem::swap(&mut w.jac, &mut w.jac_trial);
                 self.e = e_trial;
                 self.normal_equations(n, &e_trial);
