@@ -422,3 +422,26 @@ def test_the_closed_form_leaves_partial_masks_unreachable_targets_and_numeric_to
     assert five.ik(five.fk(np.full(5, 0.3))).method == "numeric"
     with pytest.raises(rk.InputError, match="method must be one of auto, numeric"):
         ur5.ik(T, method="fast")
+
+
+def test_a_call_reads_nothing_an_earlier_call_on_another_arm_left() -> None:
+    """The search's vectors are kept per thread between calls and refilled for other joints:
+    a target solved before and after a call on an arm of the same size with other limits
+    gets the same answer, bit for bit, within its own limits."""
+    free = random_arm(np.random.default_rng(16), 6)
+    # The same geometry within limits whose middle (the start) is not the free arm's 0.
+    limited = rk.Robot.from_dh(
+        [
+            rk.Revolute(d=d, a=a, alpha=alpha, offset=theta, qlim=(-1.0, 2.5))
+            for _, theta, d, a, alpha in (link.row() for link in free.links)
+        ]
+    )
+    target = limited.fk(np.random.default_rng(3).uniform(-0.9, 2.4, 6))
+    first = limited.ik(target, method="numeric")
+    other = free.ik(target, method="numeric")
+    again = limited.ik(target, method="numeric")
+    assert first.success and other.success
+    assert np.all((first.q >= -1.0) & (first.q <= 2.5))
+    assert not np.array_equal(first.q, other.q)
+    assert np.array_equal(first.q, again.q) and first.iterations == again.iterations
+    assert first.error == again.error
