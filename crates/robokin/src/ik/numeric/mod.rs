@@ -41,7 +41,9 @@
 //! no attempt converges, the best one is polished: followed until `F` stops falling at all, to
 //! the least-squares minimum, the closest the arm gets. Unlimited revolute joints of the answer
 //! are wrapped into (−π, π]. Nothing is allocated per solve: [`Solver`] holds the scratch,
-//! and a new solver takes the vectors its thread's last one left (`work`).
+//! and a new solver takes the vectors its thread's last one left, refilled only when they
+//! were filled for other joints (`work`). On a processor with AVX2 an attempt runs in a copy
+//! compiled for it, with the same arithmetic and so the same bits.
 //!
 //! Given the arm's closed form ([`Solver::with_closed_form`]), a full-pose target is first
 //! answered by it: the exact solution within the limits nearest the preference, no search.
