@@ -485,10 +485,9 @@ impl Solver<'_> {
                 f = f_trial;
                 with_null = self.redundant && !polish;
                 // A stationary point with a residual: nothing left to gain from here.
-                let gmax = self.w.g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                let scale = (0..n)
-                    .fold(0.0f64, |m, i| m.max(self.w.a[i * n + i]))
-                    .sqrt();
+                let (g, a) = (&self.w.g[..n], &self.w.a[..n * n]);
+                let gmax = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let scale = (0..n).fold(0.0f64, |m, i| m.max(a[i * n + i])).sqrt();
                 if flat || gmax <= 1e-14 * scale * (2.0 * f).sqrt() {
                     return (End::Stalled, it, f);
                 }
