@@ -41,7 +41,9 @@
 //! no attempt converges, the best one is polished: followed until `F` stops falling at all, to
 //! the least-squares minimum, the closest the arm gets. Unlimited revolute joints of the answer
 //! are wrapped into (−π, π]. Nothing is allocated per solve: [`Solver`] holds the scratch,
-//! and a new solver takes the vectors its thread's last one left (`work`).
+//! and a new solver takes the vectors its thread's last one left, refilled only when they
+//! were filled for other joints (`work`). On a processor with AVX2 an attempt runs in a copy
+//! compiled for it, with the same arithmetic and so the same bits.
 //!
 //! Given the arm's closed form ([`Solver::with_closed_form`]), a full-pose target is first
 //! answered by it: the exact solution within the limits nearest the preference, no search.
@@ -58,13 +60,14 @@ use super::redundant::{FreeSolutions, Redundant};
 use crate::coupled::{Coupled, CoupledWorkspace};
 pub use crate::errors::IkError;
 use crate::errors::InputError;
-use crate::kinematics::{fk, jacobian_columns, jacobian_into, joint_axes_into, Frame};
+use crate::kinematics::{fk, jacobian_columns, joint_axes_into, Frame};
 use crate::linalg::{cholesky_solve, cholesky_solve_entries};
 use crate::model::{sample_range, Chain, JointKind};
 use crate::rng::SplitMix64;
-use crate::spatial::{rotation_log, Transform, RIGID_TOL};
+use crate::spatial::{rotation_log_series, Transform, RIGID_TOL};
 use search::*;
 use std::f64::consts::PI;
+use std::mem::ManuallyDrop;
 use work::Work;
 
 /// Why a solve ended.
@@ -180,7 +183,13 @@ pub fn check_joints(chain: &Chain) -> Result<(), IkError> {
 
 /// Checks mask weights: finite, non-negative, not all zero.
 pub fn check_weights(w: &[f64; 6]) -> Result<(), IkError> {
-    if w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || w.iter().all(|&x| x == 0.0) {
+    // `0 ≤ x < ∞` as two comparisons (false for a NaN), in one plain loop.
+    let (mut valid, mut any) = (true, false);
+    for &x in w {
+        valid &= (0.0..f64::INFINITY).contains(&x);
+        any |= x > 0.0;
+    }
+    if !(valid && any) {
         return Err(IkError::Weights { weights: *w });
     }
     Ok(())
@@ -223,7 +232,12 @@ impl Kinematics<'_> {
     #[inline(always)]
     fn jacobian(&mut self, q: &[f64], out: &mut [f64]) -> Transform {
         match self {
-            Kinematics::Chain(c) => jacobian_into(c, q, Frame::Base, out),
+            // The two passes of `jacobian_into` (the same bits), inlined where the search is.
+            Kinematics::Chain(c) => {
+                let tool = joint_axes_into(c, q, out);
+                jacobian_columns(c, &tool, Frame::Base, out);
+                tool
+            }
             Kinematics::Coupled(c, ws) => c.jacobian_into(ws, q, Frame::Base, out),
         }
     }
@@ -238,10 +252,13 @@ impl Kinematics<'_> {
         }
     }
 
-    /// Completes the Jacobian in `out` that [`Kinematics::axes`] began (`tool` its pose).
+    /// Completes the Jacobian in `out` (`6 n` values) that [`Kinematics::axes`] began (`tool`
+    /// its pose).
     #[inline(always)]
     fn columns(&self, tool: &Transform, out: &mut [f64]) {
         if let Kinematics::Chain(c) = self {
+            // The chain's joint count is `out`'s: a caller's constant size reaches the loop.
+            assert_eq!(6 * c.n(), out.len(), "a column of six rows per joint");
             jacobian_columns(c, tool, Frame::Base, out);
         }
     }
@@ -261,11 +278,8 @@ pub struct Solver<'c> {
     e_best: Option<[f64; 6]>,
     /// More joints than the task's generic rank: steer the null space towards `pref`.
     redundant: bool,
-    /// The vectors (see [`work`]).
-    w: Work,
-    /// The `m × m` system of the null-space projection (`m ≤ 6` weighted rows).
-    jjt: [f64; 36],
-    y: [f64; 6],
+    /// The vectors (see [`work`]), handed to the thread's next solver on drop.
+    w: ManuallyDrop<Box<Work>>,
     /// The arm's closed form, used for full-pose targets (see [`Solver::with_closed_form`]).
     closed_form: Option<ClosedForm<'c>>,
     /// The scratch of a free-joint sweep ([`Solver::with_free_joint`] only).
@@ -324,8 +338,6 @@ impl<'c> Solver<'c> {
             e_best: None,
             redundant: n > task_rank,
             w: Work::for_joints(n, &joint),
-            jjt: [0.0; 36],
-            y: [0.0; 6],
             closed_form: None,
             free_solutions: None,
         })
@@ -364,23 +376,24 @@ impl<'c> Solver<'c> {
     /// The closed-form solution of `target` nearest `self.w.pref` into `self.w.best`; false when
     /// there is none (no closed form here, or no exact solution within the limits).
     fn nearest_closed_form(&mut self, target: &Transform) -> bool {
+        let w = &mut **self.w;
         let mut best_d = f64::INFINITY;
         let mut near = Nearest {
-            pref: &self.w.pref,
-            lower: &self.w.lower,
-            upper: &self.w.upper,
-            turns: &self.w.turns,
-            wraps: &self.w.wraps,
-            trial: &mut self.w.trial,
-            best: &mut self.w.best,
+            pref: &w.pref,
+            lower: &w.lower,
+            upper: &w.upper,
+            turns: &w.turns,
+            wraps: &w.wraps,
+            trial: &mut w.trial,
+            best: &mut w.best,
         };
         match self.closed_form {
             None => return false,
             Some(ClosedForm::Arm(analytic)) => {
-                let solutions = self.w.solutions.as_deref_mut().expect("made with the form");
+                let solutions = w.solutions.as_deref_mut().expect("made with the form");
                 analytic.solve(target, analytic::Options { limits: true }, solutions);
                 for sol in solutions.as_slice().iter().filter(|s| s.exact) {
-                    near.visit(&sol.q[..self.w.q.len()], &mut best_d);
+                    near.visit(&sol.q[..w.q.len()], &mut best_d);
                 }
             }
             Some(ClosedForm::Free(redundant)) => {
@@ -389,8 +402,8 @@ impl<'c> Solver<'c> {
                     .free_solutions
                     .as_deref_mut()
                     .expect("set with the form");
-                let turns = self.w.turns[j] || self.w.wraps[j];
-                redundant.sweep(target, self.w.pref[j], turns, scratch, |q| {
+                let turns = w.turns[j] || w.wraps[j];
+                redundant.sweep(target, w.pref[j], turns, scratch, |q| {
                     near.visit(q, &mut best_d)
                 });
             }
@@ -467,8 +480,14 @@ impl<'c> Solver<'c> {
                 .into());
             }
             Some(q0) => self.w.pref.copy_from_slice(q0),
-            None => self.w.pref.copy_from_slice(&self.w.middle),
+            None => {
+                let w = &mut **self.w;
+                w.pref.copy_from_slice(&w.middle);
+            }
         }
+        // Nothing of an earlier solve is read: the best configuration starts as a new
+        // solver's, whatever the vectors last held (see `work`).
+        self.w.best.fill(0.0);
         let closed_form = self.nearest_closed_form(target);
         self.e_best = None;
         if closed_form {
@@ -491,15 +510,12 @@ impl<'c> Solver<'c> {
         let mut attempts = 0;
         let mut converged = false;
         while attempts <= opts.restarts {
+            let w = &mut **self.w;
             if attempts == 0 {
-                let start = if closed_form {
-                    &self.w.best
-                } else {
-                    &self.w.pref
-                };
-                self.w.q.copy_from_slice(start);
+                let start = if closed_form { &w.best } else { &w.pref };
+                w.q.copy_from_slice(start);
             } else {
-                for (qi, &(lo, hi)) in self.w.q.iter_mut().zip(&self.w.sample) {
+                for (qi, &(lo, hi)) in w.q.iter_mut().zip(&w.sample) {
                     *qi = lo + (hi - lo) * rng.next_f64();
                 }
             }
@@ -508,7 +524,8 @@ impl<'c> Solver<'c> {
             iterations += used;
             if f < best_f || end == End::Converged {
                 best_f = f;
-                self.w.best.copy_from_slice(&self.w.q);
+                let w = &mut **self.w;
+                w.best.copy_from_slice(&w.q);
                 self.e_best = Some(self.e);
             }
             match end {
@@ -523,11 +540,13 @@ impl<'c> Solver<'c> {
         if !converged {
             // The attempts give up on slow progress; the best of them is followed to its
             // least-squares minimum, the closest the arm gets.
-            self.w.q.copy_from_slice(&self.w.best);
+            let w = &mut **self.w;
+            w.q.copy_from_slice(&w.best);
             let (end, used, f) = self.attempt(target, opts, true);
             iterations += used;
             if f <= best_f {
-                self.w.best.copy_from_slice(&self.w.q);
+                let w = &mut **self.w;
+                w.best.copy_from_slice(&w.q);
                 self.e_best = Some(self.e);
             }
             converged = end == End::Converged;
@@ -557,8 +576,9 @@ impl<'c> Solver<'c> {
     /// unless the wrap moved a joint or it is not known; then a forward kinematics.
     fn finish(&mut self, target: &Transform, tol: f64, out: &mut [f64]) -> (f64, f64, bool) {
         let mut wrapped = false;
-        for (i, x) in self.w.best.iter_mut().enumerate() {
-            if self.w.wraps[i] {
+        let w = &mut **self.w;
+        for (i, x) in w.best.iter_mut().enumerate() {
+            if w.wraps[i] {
                 let y = analytic::wrap(*x);
                 wrapped |= y != *x;
                 *x = y;
@@ -617,6 +637,7 @@ impl Nearest<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::jacobian_into;
     use crate::model::{chain_from_dh, Convention, DhRow};
 
     #[test]

@@ -50,6 +50,7 @@ pub(super) const GAUSS_NEWTON_DROP: f64 = 1e-2;
 pub(super) const NULL_SPACE_MIN_F: f64 = 0.5e-4;
 
 /// `[p* − p; log(R* Rᵀ)]`.
+#[inline(always)]
 pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
     let (a, b) = (&target.r, &t.r);
     let mut m = [[0.0; 3]; 3];
@@ -58,7 +59,7 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
             *x = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
         }
     }
-    let w = rotation_error(&m);
+    let w = rotation_log_series(&m);
     [
         target.p[0] - t.p[0],
         target.p[1] - t.p[1],
@@ -67,43 +68,6 @@ pub(super) fn pose_error(target: &Transform, t: &Transform) -> [f64; 6] {
         w[1],
         w[2],
     ]
-}
-
-/// Below this `‖vee(M − Mᵀ)‖² / 4 = sin² θ` (θ < 0.1 rad), [`rotation_error`] takes its
-/// angle from the series of `asin` instead of `atan2`.
-const SERIES_SIN2: f64 = 1e-2;
-
-/// The coefficients `c_k = (2k)! / (4ᵏ (k!)² (2k + 1))` of `asin(s) / s = Σ c_k s²ᵏ`,
-/// k = 0 to 7.
-const ASIN_SERIES: [f64; 8] = [
-    1.0,
-    1.0 / 6.0,
-    3.0 / 40.0,
-    5.0 / 112.0,
-    35.0 / 1152.0,
-    63.0 / 2816.0,
-    231.0 / 13312.0,
-    143.0 / 10240.0,
-];
-
-/// `log(m)` as [`rotation_log`], near the identity without its `atan2`: there
-/// `θ / sin θ = asin(s) / s` ([`ASIN_SERIES`]; `s = sin θ`, the norm of the skew part
-/// `w = vee(M − Mᵀ)/2 = s k`), whose first omitted term, `c_8 s¹⁶ < 1.2·10⁻¹⁸` for
-/// `s² < 10⁻²`, is under the rounding of the result. The last iterations of a converging
-/// attempt are there.
-pub(super) fn rotation_error(m: &[[f64; 3]; 3]) -> [f64; 3] {
-    let w = [
-        0.5 * (m[2][1] - m[1][2]),
-        0.5 * (m[0][2] - m[2][0]),
-        0.5 * (m[1][0] - m[0][1]),
-    ];
-    let s2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    // cos θ > 0: the small angle, not a near half turn (whose skew part is small too).
-    if s2 < SERIES_SIN2 && m[0][0] + m[1][1] + m[2][2] > 1.0 {
-        let k = ASIN_SERIES.iter().rev().fold(0.0, |k, &c| c + s2 * k);
-        return [k * w[0], k * w[1], k * w[2]];
-    }
-    rotation_log(m)
 }
 
 /// Projects `x` into the box `[lower, upper]`. A revolute joint whose limits span a full turn
@@ -125,6 +89,17 @@ pub(super) fn clamp_into(x: &mut [f64], lower: &[f64], upper: &[f64], turns: &[b
         }
     }
     moved
+}
+
+/// Whether some `q[i]` is at (or beyond) its limit `lower[i]` or `upper[i]`: the joints
+/// that a step may have to hold (see [`Solver::damped_step`]).
+#[inline(always)]
+fn at_a_limit(q: &[f64], lower: &[f64], upper: &[f64]) -> bool {
+    let mut at = false;
+    for i in 0..q.len() {
+        at |= q[i] <= lower[i] || q[i] >= upper[i];
+    }
+    at
 }
 
 /// Entry `(i, k)` of the symmetric `n × n` matrix `a` of which only the lower triangle is
@@ -203,8 +178,9 @@ impl Solver<'_> {
     /// [`Solver::normal_equations`] with the weight of row `r` `weight(r)`.
     #[inline(always)]
     fn normal_equations_by(&mut self, n: usize, e: &[f64; 6], weight: impl Fn(usize) -> f64) {
-        let jac = &self.w.jac[..6 * n];
-        let (a, g) = (&mut self.w.a[..n * n], &mut self.w.g[..n]);
+        let w = &mut **self.w;
+        let jac = &w.jac[..6 * n];
+        let (a, g) = (&mut w.a[..n * n], &mut w.g[..n]);
         // Entry by entry, its six row terms `(w_r J_ri) J_rk` summed in a register in the
         // order r = 0..5, with `w_r J_ri` once per joint `i`; the loop over `k` runs over `0..n`
         // with the triangle chosen by a test, so that a constant `n` unrolls it (see `small`).
@@ -230,16 +206,14 @@ impl Solver<'_> {
     /// The damped step `h = (A + λ I)⁻¹ g`, solved again with the joints held that sit at a
     /// limit and would be pushed through it (the active set of the box constraints), so that
     /// the others still move. `None` when the system is not positive definite, else whether
-    /// a joint was held. Reads and writes the lower triangles only.
+    /// a joint was held. Reads and writes the lower triangles only. `at_limit`: some joint
+    /// of `self.w.q` is at a limit (else none can be held, and none is tested).
     #[inline(always)]
-    pub(super) fn damped_step(&mut self, n: usize, lambda: f64) -> Option<bool> {
-        let (m, h, held) = (
-            &mut self.w.m[..n * n],
-            &mut self.w.h[..n],
-            &mut self.w.held[..n],
-        );
-        let (a, g, q) = (&self.w.a[..n * n], &self.w.g[..n], &self.w.q[..n]);
-        let (lower, upper) = (&self.w.lower[..n], &self.w.upper[..n]);
+    pub(super) fn damped_step(&mut self, n: usize, lambda: f64, at_limit: bool) -> Option<bool> {
+        let w = &mut **self.w;
+        let (m, h, held) = (&mut w.m[..n * n], &mut w.h[..n], &mut w.held[..n]);
+        let (a, g, q) = (&w.a[..n * n], &w.g[..n], &w.q[..n]);
+        let (lower, upper) = (&w.lower[..n], &w.upper[..n]);
         let mut any = false;
         // The entries of `A + λ I`, read by the kernel where it needs them (no copy).
         let damped = |i: usize, k: usize| {
@@ -269,6 +243,9 @@ impl Solver<'_> {
                 return None;
             }
             if pass == 0 {
+                if !at_limit {
+                    break;
+                }
                 for i in 0..n {
                     held[i] = (q[i] <= lower[i] && h[i] < 0.0) || (q[i] >= upper[i] && h[i] > 0.0);
                     any |= held[i];
@@ -315,8 +292,9 @@ impl Solver<'_> {
     /// `self.w.null = ½ N (q_pref − q)` at the current linearisation; false when the projection
     /// cannot be formed (then no null-space step is taken).
     pub(super) fn null_step(&mut self) -> bool {
+        let ws = &mut **self.w;
         let n = self.kin.n();
-        let (jac, w) = (&self.w.jac, &self.weights);
+        let (jac, w) = (&ws.jac, &self.weights);
         let mut rows = [0usize; 6];
         let mut m = 0;
         for (r, &wr) in w.iter().enumerate() {
@@ -326,41 +304,38 @@ impl Solver<'_> {
             }
         }
         let rows = &rows[..m];
-        for (i, d) in self.w.null.iter_mut().enumerate() {
-            *d = self.w.pref[i] - self.w.q[i];
-            if self.w.wraps[i] {
+        for (i, d) in ws.null.iter_mut().enumerate() {
+            *d = ws.pref[i] - ws.q[i];
+            if ws.wraps[i] {
                 *d = analytic::wrap(*d);
             }
         }
         // J_W J_Wᵀ + δ I and J_W z.
         let mut trace = 0.0;
         for (a, &ra) in rows.iter().enumerate() {
-            self.y[a] = w[ra].sqrt()
-                * (0..n)
-                    .map(|i| jac[ra * n + i] * self.w.null[i])
-                    .sum::<f64>();
+            ws.y[a] = w[ra].sqrt() * (0..n).map(|i| jac[ra * n + i] * ws.null[i]).sum::<f64>();
             for (b, &rb) in rows.iter().enumerate().take(a + 1) {
                 let v = (w[ra] * w[rb]).sqrt()
                     * (0..n)
                         .map(|i| jac[ra * n + i] * jac[rb * n + i])
                         .sum::<f64>();
-                self.jjt[a * m + b] = v;
-                self.jjt[b * m + a] = v;
+                ws.jjt[a * m + b] = v;
+                ws.jjt[b * m + a] = v;
             }
-            trace += self.jjt[a * m + a];
+            trace += ws.jjt[a * m + a];
         }
         let delta = 1e-12 * trace.max(f64::MIN_POSITIVE);
         for a in 0..m {
-            self.jjt[a * m + a] += delta;
+            ws.jjt[a * m + a] += delta;
         }
-        if !cholesky_solve(&mut self.jjt[..m * m], m, &mut self.y[..m], 0.0) {
+        if !cholesky_solve(&mut ws.jjt[..m * m], m, &mut ws.y[..m], 0.0) {
             return false;
         }
-        for (i, d) in self.w.null.iter_mut().enumerate() {
+        for (i, d) in ws.null.iter_mut().enumerate() {
             let back: f64 = rows
                 .iter()
                 .enumerate()
-                .map(|(a, &r)| w[r].sqrt() * jac[r * n + i] * self.y[a])
+                .map(|(a, &r)| w[r].sqrt() * jac[r * n + i] * ws.y[a])
                 .sum();
             *d = 0.5 * (*d - back);
         }
@@ -373,6 +348,39 @@ impl Solver<'_> {
     /// ([`FLAT_GAIN`]); a `polish` (of the best answer of a failed solve) only when it has
     /// stopped falling at all, and takes no null-space steps.
     pub(super) fn attempt(
+        &mut self,
+        target: &Transform,
+        opts: &Options,
+        polish: bool,
+    ) -> (End, usize, f64) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, just checked.
+            return unsafe { self.attempt_avx2(target, opts, polish) };
+        }
+        self.attempt_sized(target, opts, polish)
+    }
+
+    /// [`Solver::attempt`] compiled for AVX2: the same code and arithmetic (no fused
+    /// multiply–add), so the same bits, in the three-operand encoding without SSE2's
+    /// register copies.
+    ///
+    /// # Safety
+    /// Only on a processor with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn attempt_avx2(
+        &mut self,
+        target: &Transform,
+        opts: &Options,
+        polish: bool,
+    ) -> (End, usize, f64) {
+        self.attempt_sized(target, opts, polish)
+    }
+
+    /// [`Solver::attempt`] in the copy for the chain's size.
+    #[inline(always)]
+    fn attempt_sized(
         &mut self,
         target: &Transform,
         opts: &Options,
@@ -401,8 +409,10 @@ impl Solver<'_> {
         opts: &Options,
         polish: bool,
     ) -> (End, usize, f64) {
-        clamp_into(&mut self.w.q, &self.w.lower, &self.w.upper, &self.w.turns);
-        let e = pose_error(target, &self.kin.jacobian(&self.w.q, &mut self.w.jac));
+        let w = &mut **self.w;
+        clamp_into(&mut w.q, &w.lower, &w.upper, &w.turns);
+        let mut at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
+        let e = pose_error(target, &self.kin.jacobian(&w.q[..n], &mut w.jac[..6 * n]));
         self.e = e;
         self.normal_equations(n, &e);
         let (mut f, converged) = self.evaluate(&e, opts.tol);
@@ -419,7 +429,7 @@ impl Solver<'_> {
         // Whether the next trial may carry the null-space step (see the module notes).
         let mut with_null = false;
         for it in 1..=opts.max_iterations {
-            let Some(held) = self.damped_step(n, lambda) else {
+            let Some(held) = self.damped_step(n, lambda, at_limit) else {
                 lambda *= nu;
                 nu *= 2.0;
                 if lambda > lambda_max {
@@ -429,28 +439,25 @@ impl Solver<'_> {
             };
             let null = with_null && f > NULL_SPACE_MIN_F && self.null_step();
             // The slices once, so that the loops unroll without bounds checks.
-            let (q, h, trial) = (&self.w.q[..n], &mut self.w.h[..n], &mut self.w.trial[..n]);
+            let w = &mut **self.w;
+            let (q, h, trial) = (&w.q[..n], &mut w.h[..n], &mut w.trial[..n]);
             if null {
-                for (hi, &ni) in h.iter_mut().zip(&self.w.null[..n]) {
+                for (hi, &ni) in h.iter_mut().zip(&w.null[..n]) {
                     *hi += ni;
                 }
             }
             for i in 0..n {
                 trial[i] = q[i] + h[i];
             }
-            let clamped = clamp_into(
-                trial,
-                &self.w.lower[..n],
-                &self.w.upper[..n],
-                &self.w.turns[..n],
-            );
+            let clamped = clamp_into(trial, &w.lower[..n], &w.upper[..n], &w.turns[..n]);
             // The trial's pose, with the joint axes that its Jacobian is made of when the
             // step is taken (rejected and converging trials need none: about a fifth).
-            let tool = self.kin.axes(&self.w.trial, &mut self.w.jac_trial);
+            let tool = self.kin.axes(&w.trial[..n], &mut w.jac_trial[..6 * n]);
             let e_trial = pose_error(target, &tool);
             let (f_trial, converged) = self.evaluate(&e_trial, opts.tol);
             if converged {
-                self.w.q.copy_from_slice(&self.w.trial);
+                let w = &mut **self.w;
+                w.q.copy_from_slice(&w.trial);
                 self.e = e_trial;
                 return (End::Converged, it, f_trial);
             }
@@ -468,18 +475,19 @@ impl Solver<'_> {
                 }
                 lambda = lambda.max(f64::MIN_POSITIVE);
                 nu = 2.0;
-                std::mem::swap(&mut self.w.q, &mut self.w.trial);
-                self.kin.columns(&tool, &mut self.w.jac_trial);
-                std::mem::swap(&mut self.w.jac, &mut self.w.jac_trial);
+                let w = &mut **self.w;
+                std::mem::swap(&mut w.q, &mut w.trial);
+                at_limit = at_a_limit(&w.q[..n], &w.lower[..n], &w.upper[..n]);
+                self.kin.columns(&tool, &mut w.jac_trial[..6 * n]);
+                std::mem::swap(&mut w.jac, &mut w.jac_trial);
                 self.e = e_trial;
                 self.normal_equations(n, &e_trial);
                 f = f_trial;
                 with_null = self.redundant && !polish;
                 // A stationary point with a residual: nothing left to gain from here.
-                let gmax = self.w.g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                let scale = (0..n)
-                    .fold(0.0f64, |m, i| m.max(self.w.a[i * n + i]))
-                    .sqrt();
+                let (g, a) = (&self.w.g[..n], &self.w.a[..n * n]);
+                let gmax = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let scale = (0..n).fold(0.0f64, |m, i| m.max(a[i * n + i])).sqrt();
                 if flat || gmax <= 1e-14 * scale * (2.0 * f).sqrt() {
                     return (End::Stalled, it, f);
                 }
@@ -511,73 +519,13 @@ impl Solver<'_> {
 mod tests {
     use super::*;
     use crate::model::{chain_from_dh, Convention, DhRow};
-    use crate::spatial::norm;
-
-    /// `exp(θ k)` by Rodrigues' formula, written here as an independent check.
-    fn rodrigues(k: [f64; 3], theta: f64) -> [[f64; 3]; 3] {
-        let (s, c) = theta.sin_cos();
-        let mut r = [[0.0; 3]; 3];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = (1.0 - c) * k[i] * k[j] + if i == j { c } else { 0.0 };
-            }
-        }
-        let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
-        for (i, row) in r.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x += s * skew[i][j];
-            }
-        }
-        r
-    }
-
-    /// Below and above the series' threshold (θ = 0.1), and beside a half turn, where the
-    /// skew part is small too: the angle and axis of Rodrigues' rotation, and the bits of
-    /// `rotation_log` up to a few units in the last place.
-    #[test]
-    fn the_rotation_error_is_the_log_near_the_identity_and_elsewhere() {
-        let k = {
-            let v = [0.3, -0.5, 0.81];
-            let l = norm(v);
-            v.map(|x| x / l)
-        };
-        for theta in [
-            0.0,
-            1e-12,
-            1e-7,
-            1e-4,
-            3e-3,
-            0.03,
-            0.0999,
-            0.1,
-            0.1001,
-            0.3,
-            2.0,
-            3.1,
-            PI - 1e-4,
-        ] {
-            let m = rodrigues(k, theta);
-            let (ours, log) = (rotation_error(&m), rotation_log(&m));
-            for i in 0..3 {
-                let ulps = 4.0 * f64::EPSILON * theta;
-                assert!(
-                    (ours[i] - log[i]).abs() <= ulps,
-                    "θ {theta}: {ours:?} {log:?}"
-                );
-                assert!(
-                    (ours[i] - theta * k[i]).abs() <= 1e-14 * theta.max(1e-300) + 1e-300,
-                    "θ {theta}: {ours:?}"
-                );
-            }
-        }
-    }
 
     /// The search's Jacobian in two passes (the axes for every trial, the columns for the
     /// taken ones) is the one-pass Jacobian's, bit for bit, in both frames, and the pose
     /// returned is the forward kinematics'.
     #[test]
     fn the_jacobian_in_two_passes_is_the_one_pass_jacobian() {
-        use crate::kinematics::{jacobian_columns, joint_axes_into};
+        use crate::kinematics::{jacobian_columns, jacobian_into, joint_axes_into};
         let rows: Vec<DhRow> = (0..7)
             .map(|i| DhRow {
                 kind: Some(if i == 2 {
@@ -630,10 +578,11 @@ mod tests {
         let target = fk(&chain, &[0.5, -0.2, 0.9, 1.4, -0.6, 0.1]);
         let mut s = Solver::new(&chain, [1.0; 6], 6).unwrap();
         s.w.q.copy_from_slice(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
-        let e = pose_error(&target, &s.kin.jacobian(&s.w.q, &mut s.w.jac));
+        let w = &mut **s.w;
+        let e = pose_error(&target, &s.kin.jacobian(&w.q, &mut w.jac));
         s.normal_equations(6, &e);
         for lambda in [1e-9, 1e-3, 0.1, 10.0] {
-            assert_eq!(s.damped_step(6, lambda), Some(false));
+            assert_eq!(s.damped_step(6, lambda, true), Some(false));
             for i in 0..6 {
                 s.w.trial[i] = s.w.q[i] + s.w.h[i];
             }
@@ -647,5 +596,72 @@ mod tests {
                 "λ {lambda}: {solved} against {general}"
             );
         }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod avx2_tests {
+    use super::*;
+    use crate::model::{chain_from_dh, Convention, DhRow};
+
+    /// The AVX2 copy of the attempt (the same code in the three-operand encoding, no fused
+    /// multiply–add) ends every attempt as the baseline copy does, bit for bit: random 6R and
+    /// redundant 7R arms on the full pose (the null-space pull) and 3R arms on the position,
+    /// half of them within limits (the clamp, the held joints), from random starts, searching
+    /// and polishing.
+    #[test]
+    fn the_avx2_attempt_is_the_baseline_attempt() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = SplitMix64::new(16);
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+        let opts = Options::default();
+        let mut iterations = 0;
+        for k in 0..24 {
+            let n = [6, 7, 3][k % 3];
+            let limits = (k % 2 == 0).then_some((-2.0, 2.0));
+            let rows: Vec<DhRow> = (0..n)
+                .map(|_| DhRow {
+                    kind: Some(JointKind::Revolute),
+                    theta: u(-PI, PI),
+                    d: u(-0.5, 0.5),
+                    a: u(-0.5, 0.5),
+                    alpha: u(-PI, PI),
+                    limits,
+                    name: String::new(),
+                })
+                .collect();
+            let id = Transform::IDENTITY;
+            let chain = chain_from_dh(&rows, Convention::Standard, id, id).unwrap();
+            let (weights, rank) = if n == 3 {
+                ([1.0, 1.0, 1.0, 0.0, 0.0, 0.0], 3)
+            } else {
+                ([1.0; 6], 6)
+            };
+            let mut s = Solver::new(&chain, weights, rank).unwrap();
+            for j in 0..10 {
+                let goal: Vec<f64> = (0..n).map(|_| u(-1.9, 1.9)).collect();
+                let start: Vec<f64> = (0..n).map(|_| u(-1.9, 1.9)).collect();
+                let target = fk(&chain, &goal);
+                let polish = j % 4 == 3;
+                let mut run = |avx2: bool| {
+                    s.w.pref.copy_from_slice(&start);
+                    s.w.q.copy_from_slice(&start);
+                    let end = if avx2 {
+                        // SAFETY: the processor has AVX2, checked above.
+                        unsafe { s.attempt_avx2(&target, &opts, polish) }
+                    } else {
+                        s.attempt_sized(&target, &opts, polish)
+                    };
+                    (end, s.w.q.clone(), s.e)
+                };
+                let (baseline, avx2) = (run(false), run(true));
+                assert_eq!(baseline, avx2, "arm {k}, target {j}");
+                iterations += baseline.0 .1;
+            }
+        }
+        // The attempts ran: a few iterations each at least.
+        assert!(iterations > 24 * 10 * 3, "{iterations}");
     }
 }
