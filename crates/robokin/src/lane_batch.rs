@@ -12,7 +12,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::batch::{for_each_group, Rows};
+use crate::batch::{for_each_group, helpers, Rows};
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::Avx4;
 use crate::lanes::{F64x4, Real};
@@ -241,7 +241,7 @@ fn run_in<K: LaneKernel, L: Group>(
     let batch = Batch { kernel, ins };
     let first_failed = AtomicUsize::new(usize::MAX);
     let init = || Scratch::<K, L>::new(&batch.kernel, width, stride);
-    for_each_group(count, out, stride, LANES, init, |s, k, m, o| {
+    for_each_group(helpers(), count, out, stride, LANES, init, |s, k, m, o| {
         let failed = if m == LANES {
             L::run_group(&batch, k, s, o)
         } else {

@@ -61,7 +61,7 @@ struct Scratch {
 /// rotation, then with `opts.manipulability` the sum over the reached rotations of the
 /// largest manipulability among each pose's solutions, and the configuration of the largest
 /// over all (NaN when nothing is reached). `rows` are the task rows of the manipulability.
-/// Voxels run in parallel on rayon's pool.
+/// Voxels run in parallel, as every batch ([`for_each_config`]).
 ///
 /// ```
 /// use robokin::ik::analytic::Analytic;
