@@ -6,8 +6,10 @@ cases run in a subprocess, so that a regression (an abort) fails one test instea
 pytest. The batch methods write into the caller's ``out=`` array (checked: shape, dtype,
 contiguity, writeable, no shared memory with an input) and give float32 on request, the
 float64 values rounded once. Strided and broadcast inputs give what their contiguous copies
-give, and the SIMD-lane batches give each configuration the bits of its single call."""
+give, and the SIMD-lane batches give each configuration the bits of its single call, on any
+number of threads."""
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -243,6 +245,37 @@ def test_lane_batches_give_the_bits_of_single_calls(count):
         assert np.array_equal(frames[k], UR5.fk_all(q[k]))
         assert np.array_equal(jb[k], UR5.jacobian(q[k]))
         assert np.array_equal(jt[k], UR5.jacobian(q[k], "tool"))
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3])
+def test_batches_give_the_same_bits_on_any_number_of_threads(threads, tmp_path):
+    # RAYON_NUM_THREADS threads in all: the caller and a pool of the others (named
+    # robokin-batch-i, counted in /proc), each claiming blocks of the batch in turn.
+    code = f"""
+        import os, numpy as np, robokin as rk
+        ur5 = rk.models.load("ur5")
+        q = np.random.default_rng(7).uniform(-3, 3, (20_003, 6))
+        qd, qdd = np.cos(q), np.sin(2 * q)
+        np.savez({str(tmp_path / "out.npz")!r}, fk=ur5.fk(q), jacobian=ur5.jacobian(q),
+                 rnea=ur5.inverse_dynamics(q, qd, qdd), crba=ur5.mass_matrix(q))
+        names = [open(f"/proc/self/task/{{t}}/comm").read().strip()
+                 for t in os.listdir("/proc/self/task")]
+        print(sum(n.startswith("robokin-batch") for n in names))
+    """
+    env = {**os.environ, "RAYON_NUM_THREADS": str(threads)}
+    r = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        capture_output=True, text=True, timeout=120, check=False, env=env,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.split()[-1] == str(threads - 1)
+    got = np.load(tmp_path / "out.npz")
+    q = np.random.default_rng(7).uniform(-3, 3, (20_003, 6))
+    qd, qdd = np.cos(q), np.sin(2 * q)
+    assert np.array_equal(got["fk"], UR5.fk(q))
+    assert np.array_equal(got["jacobian"], UR5.jacobian(q))
+    assert np.array_equal(got["rnea"], UR5.inverse_dynamics(q, qd, qdd))
+    assert np.array_equal(got["crba"], UR5.mass_matrix(q))
 
 
 def test_ik_batch_results_too_large_for_memory_raise_memory_error():
