@@ -182,9 +182,9 @@ mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    /// Runs `for_each_group` on a pool of `threads`, each group writing its configurations'
-    /// indices, and checks every configuration was written once, in groups of `lanes` but the
-    /// last, with at most one scratch a thread.
+    /// Runs `for_each_group` on `threads` threads (the caller and a pool of the others), each
+    /// group writing its configurations' indices, and checks every configuration was written
+    /// once, in groups of `lanes` but the last, with at most one scratch a thread.
     fn check(threads: usize, count: usize, lanes: usize, stride: usize) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(2) - 1)

@@ -150,8 +150,8 @@ pub fn jacobian_into(chain: &Chain, q: &[f64], frame: Frame, out: &mut [f64]) ->
 }
 
 /// [`jacobian_into`] compiled for AVX2: the same code and arithmetic (no fused multiply–add),
-/// so the same bits, in the three-operand encoding without SSE2's register copies (a fifth
-/// fewer instructions, a seventh less time for the UR5).
+/// so the same bits, in the three-operand encoding without SSE2's register copies (for the
+/// UR5 15 % fewer instructions, 12 % less time a call from Python).
 ///
 /// # Safety
 /// Only on a processor with AVX2.
