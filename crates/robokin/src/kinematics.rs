@@ -60,11 +60,9 @@ pub fn fk(chain: &Chain, q: &[f64]) -> Transform {
 /// [`fk`] on `R`'s lanes (`q.len() == chain.n()`, unchecked).
 #[inline(always)]
 pub(crate) fn fk_lanes<R: Real>(chain: &Chain, q: &[R]) -> Transform<R> {
-    let mut t = Transform::splat(chain.base());
-    for (i, &qi) in q.iter().enumerate() {
-        t = chain.joint_to_base(i, &t, qi);
-    }
-    t.compose(&Transform::splat(chain.tip_to_tool()))
+    chain
+        .last_frame(q)
+        .compose(&Transform::splat(chain.tip_to_tool()))
 }
 
 /// The link frames `H_0^0 … H_0^n` (base, then each joint's link frame, without the tool),

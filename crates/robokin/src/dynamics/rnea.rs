@@ -110,12 +110,7 @@ impl Dynamics<'_> {
         let mut f = match wrench {
             Some(wr) if n > 0 => {
                 // The wrench about the last moving frame's origin, in its coordinates.
-                // A loop, not a fold: a closure left out of line would run the AVX2 copy's lane
-                // operations as calls (`crate::lanes::Avx4`, tests/test_codegen.py).
-                let mut t = Transform::splat(self.chain.base());
-                for (i, &qi) in q.iter().enumerate() {
-                    t = self.chain.joint_to_base(i, &t, qi);
-                }
+                let t = self.chain.last_frame(q);
                 let p = sub(
                     t.compose(&Transform::splat(self.chain.tip_to_tool())).p,
                     t.p,

@@ -403,6 +403,18 @@ impl Chain {
         self.bodies.as_deref()
     }
 
+    /// The last joint's moving frame in the base at `q` (`q.len() == n`): the forward
+    /// kinematics without the tool. A loop, not a fold: a closure left out of line would run
+    /// the AVX2 copy's lane operations as calls (`crate::lanes::Avx4`, tests/test_codegen.py).
+    #[inline(always)]
+    pub(crate) fn last_frame<R: Real>(&self, q: &[R]) -> Transform<R> {
+        let mut t = Transform::splat(self.base());
+        for (i, &qi) in q.iter().enumerate() {
+            t = self.joint_to_base(i, &t, qi);
+        }
+        t
+    }
+
     /// Joint `i`'s moving frame in the base (Pinocchio's `oMi`), from joint `i − 1`'s moving
     /// frame in the base, `parent_to_base` (`chain.base()` for `i = 0`):
     /// `parent_to_base · joint_to_parent(i, q)`.
