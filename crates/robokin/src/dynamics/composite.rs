@@ -106,7 +106,7 @@ fn rotated_sym_entry<R: Real>(r: &[[R; 3]; 3], m: &Sym3<R>, a: usize, b: usize) 
         product_entry(r, m, a, 1),
         product_entry(r, m, a, 2),
     ];
-    row[0] * r[b][0] + row[1] * r[b][1] + row[2] * r[b][2]
+    dot(row, r[b])
 }
 
 /// Entry `(a, y)` of `R S`.

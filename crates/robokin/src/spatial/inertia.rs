@@ -22,15 +22,9 @@ pub(crate) fn mat3_apply_t<R: Real>(a: &Mat3<R>, x: Vec3<R>) -> Vec3<R> {
     [col(0), col(1), col(2)]
 }
 
-/// `(A Bᵀ)_xy`, row `x` of `A` times row `y` of `B`. A function, not a closure, so that it is
+/// `(R I_c Rᵀ)_xy − m c_x c_y`, from `ri = R I_c`. A function, not a closure, so that it is
 /// always inlined: out of line, the AVX2 copy's lane operations in it would be calls
 /// (`crate::lanes::Avx4`).
-#[inline(always)]
-fn rotated_entry<R: Real>(a: &Mat3<R>, b: &Mat3<R>, x: usize, y: usize) -> R {
-    a[x][0] * b[y][0] + a[x][1] * b[y][1] + a[x][2] * b[y][2]
-}
-
-/// `(R I_c Rᵀ)_xy − m c_x c_y`, from `ri = R I_c`.
 #[inline(always)]
 fn about_origin_entry<R: Real>(
     ri: &Mat3<R>,
@@ -40,7 +34,7 @@ fn about_origin_entry<R: Real>(
     x: usize,
     y: usize,
 ) -> R {
-    rotated_entry(ri, r, x, y) - c[x] * m * c[y]
+    dot(ri[x], r[y]) - c[x] * m * c[y]
 }
 
 /// A spatial inertia about the base origin: mass `m`, first moment `h = m c`, rotational
