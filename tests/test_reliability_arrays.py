@@ -23,14 +23,16 @@ UR5 = rk.models.load("ur5")
 N = UR5.n
 
 
-def run_isolated(code: str) -> subprocess.CompletedProcess:
-    """Runs `code` in a fresh interpreter, returning its result (an abort is a signal)."""
+def run_isolated(code: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """Runs `code` in a fresh interpreter (with the environment `env`, or this one's),
+    returning its result (an abort is a signal)."""
     return subprocess.run(
         [sys.executable, "-c", textwrap.dedent(code)],
         capture_output=True,
         text=True,
         timeout=120,
         check=False,
+        env=env,
     )
 
 
@@ -262,11 +264,7 @@ def test_batches_give_the_same_bits_on_any_number_of_threads(threads, tmp_path):
                  for t in os.listdir("/proc/self/task")]
         print(sum(n.startswith("robokin-batch") for n in names))
     """
-    env = {**os.environ, "RAYON_NUM_THREADS": str(threads)}
-    r = subprocess.run(
-        [sys.executable, "-c", textwrap.dedent(code)],
-        capture_output=True, text=True, timeout=120, check=False, env=env,
-    )  # fmt: skip
+    r = run_isolated(code, env={**os.environ, "RAYON_NUM_THREADS": str(threads)})
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.split()[-1] == str(threads - 1)
     got = np.load(tmp_path / "out.npz")
