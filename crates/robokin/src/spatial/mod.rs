@@ -5,10 +5,10 @@
 //! matrix product `A B` of the homogeneous 4×4 forms.
 //!
 //! Files: `vec3` (3-vector operations), `trig` (sine and cosine together), `rotation` (the
-//! rotation logarithm), `turn` (rotations in a coordinate plane, the fixed quarter turns of DH steps
-//! exact), `transform` ([`Transform`]), `pose` (user poses checked to their
-//! precision, or projected onto the nearest rigid transform), `motion` (spatial motions and
-//! forces, `Motion` and `Force`, and the 6-array [`Vec6`]) and `inertia` (spatial inertias).
+//! rotation logarithm), `turn` (rotations in a coordinate plane, the fixed quarter turns of DH
+//! steps exact), `transform` ([`Transform`]), `pose` (user poses checked to their precision, or
+//! projected onto the nearest rigid transform), `motion` (spatial motions and forces, `Motion`
+//! and `Force`, and the 6-array [`Vec6`]) and `inertia` (spatial inertias).
 
 mod inertia;
 mod motion;
